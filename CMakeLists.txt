@@ -69,10 +69,11 @@ reebshape_module(fields DEPS reebshape::mesh Eigen3::Eigen SuiteSparse::CHOLMOD 
 reebshape_module(render DEPS reebshape::mesh embree PkgConfig::CAIRO stb Threads::Threads)
 reebshape_module(reeb DEPS reebshape::mesh reebshape::fields)
 reebshape_module(skeleton DEPS reebshape::reeb)
+reebshape_module(segment DEPS reebshape::skeleton)
 
 # The whole core as one target for applications.
 add_library(reebshape INTERFACE)
-target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::io reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton)
+target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::io reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton reebshape::segment)
 
 file(GLOB REEBSHAPE_CLI_SRCS CONFIGURE_DEPENDS apps/cli/*.cpp)
 add_executable(reebshape_cli ${REEBSHAPE_CLI_SRCS})

@@ -29,6 +29,7 @@ reebshape_test(fields DEPS reebshape::fields reebshape::io)
 reebshape_test(render DEPS reebshape::render reebshape::io)
 reebshape_test(reeb DEPS reebshape::reeb reebshape::fields reebshape::io)
 reebshape_test(skeleton DEPS reebshape::skeleton reebshape::fields)
+reebshape_test(segment DEPS reebshape::segment reebshape::fields reebshape::io)
 # End-to-end tests of the command line (they run the built executable).
 reebshape_test(cli DEPS reebshape nlohmann_json::nlohmann_json)
 reebshape_test(dataset DEPS reebshape nlohmann_json::nlohmann_json)
