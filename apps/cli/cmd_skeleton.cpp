@@ -20,18 +20,18 @@
 #include "reebshape/render/render.hpp"
 #include "reebshape/skeleton/skeleton.hpp"
 #include "render_options.hpp"
+#include "skeleton_options.hpp"
 
 namespace reebshape::cli {
 namespace {
 
 using nlohmann::json;
 
-struct SkeletonOptions {
+struct SkeletonCommandOptions {
   GraphOptions input;
-  std::string measure = "curvature";
+  SkeletonOptions skeleton;
   std::string output, png, obj, plot_dir, vertex_arcs;
-  bool every_vertex = false, check_inside = false;
-  SkeletonParams params;
+  bool check_inside = false;
   PictureOptions picture;
 };
 
@@ -198,54 +198,10 @@ void write_plots(const std::filesystem::path& dir, const EnhancedSkeleton& sk, M
 }  // namespace
 
 Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
-  auto o = std::make_shared<SkeletonOptions>();
+  auto o = std::make_shared<SkeletonCommandOptions>();
   o->input.persistence = 0.02;  // the features field has many small bumps; see docs/skeleton.md
   add_graph_options(app, o->input);
-  app.add_option("--g", o->measure,
-                 "the measure whose minima are the constrictions: curvature, perimeter, area")
-      ->capture_default_str();
-  SkeletonParams& p = o->params;
-  app.add_option("--samples", p.sampling.samples_per_arc,
-                 "contours per arc (0: about the square root of the arc's vertex count, 4..128)");
-  app.add_flag("--every-vertex", o->every_vertex, "one contour between every two consecutive vertex values");
-  app.add_option("--curvature-radius", p.measures.curvature_radius,
-                 "curvature-index sphere radius, as a fraction of the contour's radius P/2pi")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--curvature-points", p.measures.curvature_points,
-                 "curvature-index evaluations per contour (0: at every contour point)")
-      ->capture_default_str();
-  app.add_option("--curvature-spacing", p.measures.curvature_spacing,
-                 "evaluate the curvature on contours this many contour radii apart (interpolated between)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--smoothing", p.constrictions.smoothing, "Gaussian smoothing of g(f), sigma in samples")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--prominence", p.constrictions.min_prominence,
-                 "smallest prominence of a constriction's minimum")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--end-margin", p.constrictions.end_margin,
-                 "ignore minima in this fraction of the arc's f-range at each end")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.5));
-  app.add_option("--suppression", p.constrictions.suppression,
-                 "keep the deepest of minima closer than this many contour radii")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--girth-rise", p.constrictions.girth_rise,
-                 "a constriction's perimeter grows by this fraction on both sides within --neck-window")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--neck-window", p.constrictions.neck_window,
-                 "the neighbourhood of a constriction, in contour radii (P/2pi) along the skeleton")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--perimeter-tolerance", p.constrictions.perimeter_tolerance,
-                 "a constriction's perimeter is within this fraction of a local perimeter minimum")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  add_skeleton_options(app, o->skeleton);
   app.add_option("-o,--output", o->output, "the skeleton as JSON (reebshape.skeleton/1)");
   app.add_option("--png", o->png, "picture: the shaded mesh with the skeleton, constrictions in red");
   add_picture_options(app, o->picture, "--png ");
@@ -262,7 +218,8 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
           "skeleton: nothing to do; give -o FILE.json, --png, --obj, --plot-dir or --vertex-arcs");
     for (const std::string* path : {&o->output, &o->png, &o->obj, &o->vertex_arcs}) check_output_dir(*path);
     check_graph_options(o->input);
-    const MeasureKind kind = measure_kind_from_name(o->measure);
+    const SkeletonParams params = o->skeleton.resolved();
+    const MeasureKind kind = params.constriction_measure;
     if (!o->png.empty()) parse_size(o->picture.size);
     if (o->input.persistence && *o->input.persistence == 0 && !o->input.min_area)
       o->input.persistence.reset();
@@ -270,9 +227,6 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
     Stopwatch total;
     GraphComputation computed = compute_graph(ctx, o->input);
     const Mesh& mesh = computed.mesh();
-    SkeletonParams params = o->params;
-    params.constriction_measure = kind;
-    params.sampling.every_vertex = o->every_vertex;
     Stopwatch clock;
     const EnhancedSkeleton sk =
         compute_enhanced_skeleton(mesh, computed.topology, computed.field, computed.graph,
@@ -293,20 +247,8 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
                      {"faces", mesh.face_count()},
                      {"source_polygons", mesh.polygon_count}}},
                    {"field", computed.field_json},
-                   {"measure", o->measure},
-                   {"parameters",
-                    {{"samples", params.sampling.samples_per_arc},
-                     {"every_vertex", params.sampling.every_vertex},
-                     {"curvature_radius", params.measures.curvature_radius},
-                     {"curvature_points", params.measures.curvature_points},
-                     {"curvature_spacing", params.measures.curvature_spacing},
-                     {"smoothing", params.constrictions.smoothing},
-                     {"prominence", params.constrictions.min_prominence},
-                     {"end_margin", params.constrictions.end_margin},
-                     {"neck_window", params.constrictions.neck_window},
-                     {"girth_rise", params.constrictions.girth_rise},
-                     {"perimeter_tolerance", params.constrictions.perimeter_tolerance},
-                     {"suppression", params.constrictions.suppression}}},
+                   {"measure", o->skeleton.measure},
+                   {"parameters", o->skeleton.json()},
                    {"loops", graph.loop_count()},
                    {"components", graph.component_count}};
     if (computed.prepared.repairs) report["mesh"]["repairs"] = repair_report_json(*computed.prepared.repairs);

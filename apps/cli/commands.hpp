@@ -19,5 +19,7 @@ Runner add_generate_command(CLI::App& app, const Context& ctx);
 Runner add_field_command(CLI::App& app, const Context& ctx);
 Runner add_reeb_command(CLI::App& app, const Context& ctx);
 Runner add_skeleton_command(CLI::App& app, const Context& ctx);
+Runner add_segment_command(CLI::App& app, const Context& ctx);
+Runner add_segment_all_command(CLI::App& app, const Context& ctx);
 
 }  // namespace reebshape::cli

@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
       "the Reeb graph of a field: JSON, picture, Graphviz, VTK, per-face arcs");
   add(cli::add_skeleton_command, "skeleton",
       "the enhanced topological skeleton: contours, their measures, constrictions, joints and bones");
+  add(cli::add_segment_command, "segment",
+      "segment a mesh into parts (core, limbs, parts between constrictions) and their hierarchy");
+  add(cli::add_segment_all_command, "segment-all", "segment every mesh of a folder (Princeton .seg files)");
   add(cli::add_generate_command, "generate", "write a test surface with known topology");
 
   try {

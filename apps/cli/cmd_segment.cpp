@@ -1,0 +1,421 @@
+// `reebshape segment MESH -o labels.seg`: the topology-driven hierarchical segmentation (core,
+// limbs, parts between topological transitions, parts between constrictions) as Princeton labels,
+// its hierarchy as JSON, a picture and a coloured PLY; `reebshape segment-all` over a folder.
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "graph_options.hpp"
+#include "reebshape/common/error.hpp"
+#include "reebshape/io/element_files.hpp"
+#include "reebshape/io/read_mesh.hpp"
+#include "reebshape/io/write_mesh.hpp"
+#include "reebshape/render/render.hpp"
+#include "reebshape/segment/segmentation.hpp"
+#include "render_options.hpp"
+#include "skeleton_options.hpp"
+
+namespace reebshape::cli {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr int kFinestLevel = 3;
+
+struct SegmentInputOptions {
+  GraphOptions input;
+  SkeletonOptions skeleton;
+  SegmentationParams params;
+  int level = kFinestLevel;
+};
+
+void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
+  o.input.persistence = 0.02;  // as `skeleton`: see docs/skeleton.md
+  add_graph_options(app, o.input);
+  add_skeleton_options(app, o.skeleton);
+  app.add_option("--merge-area", o.params.min_area,
+                 "pieces below this fraction of their component's area merge into a neighbour")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("!--keep-caps", o.params.merge_collision_caps,
+               "keep the pieces around maxima of f that hold no feature point (merged by default)");
+  app.add_option("--level", o.level,
+                 "hierarchy level written: 0 components, 1 core and limbs, 2 parts between "
+                 "topological transitions, 3 parts between constrictions")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kFinestLevel));
+  app.add_option("--segments", o.params.segments,
+                 "ask for K segments: the finest level merged down to K (0: the method chooses)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
+/// Everything one segmentation run computes.
+struct SegmentRun {
+  GraphComputation computed;
+  EnhancedSkeleton skeleton;
+  Segmentation segmentation;
+  double skeleton_seconds = 0, segment_seconds = 0, total_seconds = 0;
+
+  /// The labels asked for: K segments if --segments, else the level.
+  const std::vector<std::int32_t>& labels(int level) const {
+    return segmentation.requested_label.empty() ? segmentation.levels[level].face_label
+                                                : segmentation.requested_label;
+  }
+};
+
+SegmentRun run_segmentation(const Context& ctx, const GraphOptions& input, const SkeletonOptions& skeleton,
+                            const SegmentationParams& params) {
+  Stopwatch total;
+  SegmentRun run{compute_graph(ctx, input), {}, {}};
+  const Mesh& mesh = run.computed.mesh();
+  const ReebSimplification* simplified = run.computed.simplified ? &*run.computed.simplified : nullptr;
+  Stopwatch clock;
+  run.skeleton = compute_enhanced_skeleton(mesh, run.computed.topology, run.computed.field,
+                                           run.computed.graph, simplified, skeleton.resolved());
+  run.skeleton_seconds = log_step(ctx, "skeleton", clock);
+  Stopwatch segment_clock;
+  run.segmentation = segment_mesh(mesh, run.computed.topology, run.computed.field, run.computed.graph,
+                                  simplified, run.skeleton, params);
+  run.segment_seconds = log_step(ctx, "segment", segment_clock);
+  run.total_seconds = total.seconds();
+  return run;
+}
+
+json vec_json(Vec3 p) {
+  return json::array({p.x, p.y, p.z});
+}
+
+json hierarchy_json(const SegmentRun& run, const SegmentInputOptions& o) {
+  const Segmentation& s = run.segmentation;
+  json levels = json::array();
+  for (std::size_t l = 0; l < s.levels.size(); ++l)
+    levels.push_back({{"level", l}, {"segments", s.levels[l].segments}});
+  json segments = json::array();
+  for (std::size_t i = 0; i < s.segments.size(); ++i) {
+    const Segment& seg = s.segments[i];
+    const auto& ids = s.levels[seg.level].segments;
+    const auto label = std::find(ids.begin(), ids.end(), static_cast<std::int32_t>(i)) - ids.begin();
+    json bounds = json::array();
+    for (const std::uint32_t c : seg.constrictions) {
+      const Constriction& k = run.skeleton.constrictions[c];
+      json contour = json::array();
+      for (const Vec3& p : k.contour) contour.push_back(vec_json(p));
+      bounds.push_back({{"constriction", c},
+                        {"arc", k.arc},
+                        {"f", k.f},
+                        {"perimeter", k.perimeter},
+                        {"contour", contour}});
+    }
+    segments.push_back({{"id", i},
+                        {"level", seg.level},
+                        {"label", label},
+                        {"parent", seg.parent},
+                        {"children", seg.children},
+                        {"faces", seg.faces},
+                        {"area", seg.area},
+                        {"component", seg.component},
+                        {"core", seg.core},
+                        {"boundary_length", seg.boundary_length},
+                        {"bounding_constrictions", bounds}});
+  }
+  json out = {{"format", "reebshape.segmentation/1"},
+              {"mesh", {{"file", o.input.mesh}, {"faces", run.computed.mesh().face_count()}}},
+              {"field", run.computed.field_json},
+              {"skeleton", o.skeleton.json()},
+              {"parameters",
+               {{"merge_area", o.params.min_area},
+                {"merge_caps", o.params.merge_collision_caps},
+                {"segments", o.params.segments}}},
+              {"raw_pieces", s.raw_pieces},
+              {"merged", {{"small", s.merged_small}, {"caps", s.merged_caps}}},
+              {"constrictions", run.skeleton.constrictions.size()},
+              {"levels", levels},
+              {"segments", segments},
+              {"notes", s.notes},
+              {"seconds",
+               {{"read", run.computed.prepared.read_seconds},
+                {"field", run.computed.field_seconds},
+                {"reeb", run.computed.reeb_seconds + run.computed.simplify_seconds},
+                {"skeleton", run.skeleton_seconds},
+                {"segment", run.segment_seconds},
+                {"total", run.total_seconds}}}};
+  if (!s.requested_label.empty()) {
+    std::int32_t k = 0;
+    for (const std::int32_t l : s.requested_label) k = std::max(k, l + 1);
+    out["requested_segments"] = k;
+  }
+  return out;
+}
+
+/// The labelled mesh with the constriction contours that bound segments at the level drawn.
+Image render_segmentation(const SegmentRun& run, const std::vector<std::int32_t>& labels,
+                          const PictureOptions& picture) {
+  RenderParams params;
+  apply_picture_options(picture, params);
+  params.face_labels = labels;
+  params.overlay.show_hidden = false;
+  for (const Constriction& k : run.skeleton.constrictions)
+    params.overlay.polylines.push_back({k.contour, {230, 40, 40}, 2.0, k.closed});
+  return render_mesh(run.computed.mesh(), params);
+}
+
+void check_face_order(const GraphOptions& input) {
+  if (input.repairs.any())
+    throw InputError("segment: labels index the input's faces; do not combine with repairs");
+}
+
+/// "human/12.off.gz" -> "12"; whether a path names a mesh file by its extension.
+std::string mesh_stem(const fs::path& path) {
+  fs::path p = path.filename();
+  if (p.extension() == ".gz") p = p.stem();
+  return p.stem().string();
+}
+
+bool has_mesh_extension(const fs::path& path) {
+  fs::path p = path.filename();
+  if (p.extension() == ".gz") p = p.stem();
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl";
+}
+
+/// model_id -> K from a CSV with a header naming `column` (the benchmark's nseg.csv).
+std::map<std::string, int> read_segment_counts(const std::string& path, const std::string& column) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open", path));
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(fmt::format("{}: empty file", path));
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    for (std::string cell; std::getline(ss, cell, ',');) {
+      while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+      cells.push_back(cell);
+    }
+    return cells;
+  };
+  const std::vector<std::string> header = split(line);
+  const auto col = std::find(header.begin(), header.end(), column);
+  if (header.empty() || col == header.end())
+    throw InputError(fmt::format("{}:1: no column named {}", path, column));
+  const std::size_t c = static_cast<std::size_t>(col - header.begin());
+  std::map<std::string, int> out;
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> cells = split(line);
+    int k = 0;
+    const char* first = c < cells.size() ? cells[c].data() : nullptr;
+    const auto [end, ec] =
+        first ? std::from_chars(first, first + cells[c].size(), k) : std::from_chars_result{};
+    if (!first || ec != std::errc() || end != first + cells[c].size() || k < 1)
+      throw InputError(
+          fmt::format("{}:{}: expected a positive segment count in column {}", path, number, column));
+    out[cells[0]] = k;
+  }
+  return out;
+}
+
+std::size_t segment_count(const std::vector<std::int32_t>& labels) {
+  std::int32_t k = 0;
+  for (const std::int32_t l : labels) k = std::max(k, l + 1);
+  return static_cast<std::size_t>(k);
+}
+
+}  // namespace
+
+Runner add_segment_command(CLI::App& app, const Context& ctx) {
+  struct Options : SegmentInputOptions {
+    std::string output, hierarchy, png, ply;
+    PictureOptions picture;
+  };
+  auto o = std::make_shared<Options>();
+  add_segment_input_options(app, *o);
+  app.add_option("-o,--output", o->output, "per-face labels (Princeton .seg: one 0-based label per line)");
+  app.add_option("--hierarchy", o->hierarchy, "the hierarchy as JSON (reebshape.segmentation/1)");
+  app.add_option("--png", o->png, "picture: one colour per segment, the constriction contours in red");
+  add_picture_options(app, o->picture, "--png ");
+  app.add_option("--ply", o->ply, "the mesh as binary PLY with per-face colours and labels");
+
+  return [o, &ctx]() {
+    if (o->output.empty() && o->hierarchy.empty() && o->png.empty() && o->ply.empty())
+      throw InputError("segment: nothing to do; give -o FILE.seg, --hierarchy, --png or --ply");
+    for (const std::string* path : {&o->output, &o->hierarchy, &o->png, &o->ply}) check_output_dir(*path);
+    check_graph_options(o->input);
+    check_face_order(o->input);
+    if (!o->png.empty()) parse_size(o->picture.size);
+    const SegmentRun run = run_segmentation(ctx, o->input, o->skeleton, o->params);
+    const std::vector<std::int32_t>& labels = run.labels(o->level);
+
+    Stopwatch write_clock;
+    if (!o->output.empty()) write_face_labels(o->output, labels);
+    if (!o->hierarchy.empty()) write_file_atomically(o->hierarchy, hierarchy_json(run, *o).dump(1) + "\n");
+    if (!o->png.empty()) {
+      const std::vector<std::uint8_t> png = encode_png(render_segmentation(run, labels, o->picture));
+      write_file_atomically(o->png, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    }
+    if (!o->ply.empty()) {
+      MeshAttributes attributes;
+      attributes.face_labels = labels;
+      attributes.face_colors.reserve(labels.size());
+      for (const std::int32_t l : labels) attributes.face_colors.push_back(label_color(l));
+      write_mesh(o->ply, run.computed.mesh(), attributes);
+    }
+    log_step(ctx, "write", write_clock);
+
+    if (!ctx.quiet) {
+      const Segmentation& s = run.segmentation;
+      fmt::print("{}: {} raw pieces ({}), segments per level:", o->input.mesh, s.raw_pieces,
+                 plural(run.skeleton.constrictions.size(), "constriction", "constrictions"));
+      for (std::size_t l = 0; l < s.levels.size(); ++l) fmt::print(" {}", s.levels[l].segments.size());
+      fmt::print(
+          "; written: {} segments{}\n", segment_count(labels),
+          s.requested_label.empty() ? fmt::format(" (level {})", o->level) : std::string(" (--segments)"));
+      for (const std::string& note : s.notes) fmt::print("  note: {}\n", note);
+      fmt::print("  seconds: field {:.3f}, reeb {:.3f}, skeleton {:.3f}, segment {:.3f}, total {:.3f}\n",
+                 run.computed.field_seconds, run.computed.reeb_seconds, run.skeleton_seconds,
+                 run.segment_seconds, run.total_seconds);
+    }
+    return 0;
+  };
+}
+
+Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
+  struct Options : SegmentInputOptions {
+    std::vector<std::string> inputs;
+    std::string output_dir, segments_csv, segments_column = "nseg_by_model";
+    int jobs = 2;
+  };
+  auto o = std::make_shared<Options>();
+  add_segment_input_options(app, *o);
+  // MESH is a folder or files here; the graph options' positional MESH is replaced.
+  app.remove_option(app.get_option("MESH"));
+  app.add_option("inputs", o->inputs, "meshes, or folders of meshes (.off, .obj, .ply, .stl, .gz)")
+      ->required();
+  app.add_option("-o,--output-dir", o->output_dir, "folder for <stem>.seg and segment-all.json")->required();
+  app.add_option("--segments-csv", o->segments_csv,
+                 "K per model from a CSV (model_id,<column>; the Princeton benchmark's nseg.csv)");
+  app.add_option("--segments-column", o->segments_column, "the CSV column holding K")->capture_default_str();
+  app.add_option("-j,--jobs", o->jobs, "meshes segmented at once")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+
+  return [o, &ctx]() {
+    if (!fs::is_directory(o->output_dir)) throw InputError(fmt::format("{}: not a folder", o->output_dir));
+    check_face_order(o->input);
+    std::vector<fs::path> files;
+    for (const std::string& in : o->inputs) {
+      if (fs::is_directory(in)) {
+        std::vector<fs::path> found;
+        for (const auto& entry : fs::directory_iterator(in))
+          if (entry.is_regular_file() && has_mesh_extension(entry.path())) found.push_back(entry.path());
+        std::sort(found.begin(), found.end());
+        files.insert(files.end(), found.begin(), found.end());
+      } else if (fs::is_regular_file(in)) {
+        files.emplace_back(in);
+      } else {
+        throw InputError(fmt::format("{}: no such file or folder", in));
+      }
+    }
+    std::map<std::string, int> wanted;
+    if (!o->segments_csv.empty()) wanted = read_segment_counts(o->segments_csv, o->segments_column);
+
+    struct Result {
+      std::string error;
+      std::size_t faces = 0, segments = 0;
+      double seconds = 0;
+    };
+    std::vector<Result> results(files.size());
+    Progress progress(ctx, "segment-all", files.size());
+    std::atomic<std::size_t> done{0};
+    std::mutex progress_mutex;
+    tbb::task_arena arena(o->jobs);
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
+        Result& r = results[i];
+        try {
+          GraphOptions input = o->input;
+          input.mesh = files[i].string();
+          SegmentationParams params = o->params;
+          const std::string stem = mesh_stem(files[i]);
+          if (!wanted.empty()) {
+            const auto it = wanted.find(stem);
+            params.segments = it == wanted.end() ? 0 : it->second;
+          }
+          const SegmentRun run = run_segmentation(ctx, input, o->skeleton, params);
+          const std::vector<std::int32_t>& labels = run.labels(o->level);
+          write_face_labels(fs::path(o->output_dir) / (stem + ".seg"), labels);
+          r.faces = labels.size();
+          r.segments = segment_count(labels);
+          r.seconds = run.total_seconds;
+        } catch (const std::exception& e) {
+          r.error = e.what();
+        }
+        const std::lock_guard lock(progress_mutex);
+        progress.update(++done, files[i].filename().string());
+      });
+    });
+    progress.finish();
+
+    json per_mesh = json::array();
+    std::size_t failed = 0, bad_input = 0, faces = 0, segments = 0;
+    double seconds = 0;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const Result& r = results[i];
+      if (!r.error.empty()) {
+        ++failed;
+        fmt::print(stderr, "reebshape: {}\n", r.error);
+        per_mesh.push_back({{"file", files[i].string()}, {"error", r.error}});
+        continue;
+      }
+      faces += r.faces;
+      segments += r.segments;
+      seconds += r.seconds;
+      per_mesh.push_back({{"file", files[i].string()},
+                          {"faces", r.faces},
+                          {"segments", r.segments},
+                          {"seconds", r.seconds}});
+    }
+    (void)bad_input;
+    const std::size_t ok = files.size() - failed;
+    const json summary = {{"format", "reebshape.segment-all/1"},
+                          {"meshes", files.size()},
+                          {"failed", failed},
+                          {"level", o->level},
+                          {"skeleton", o->skeleton.json()},
+                          {"parameters",
+                           {{"merge_area", o->params.min_area},
+                            {"merge_caps", o->params.merge_collision_caps},
+                            {"segments", o->params.segments},
+                            {"segments_csv", o->segments_csv}}},
+                          {"mean_seconds", ok ? seconds / ok : 0.0},
+                          {"mean_faces", ok ? static_cast<double>(faces) / ok : 0.0},
+                          {"mean_segments", ok ? static_cast<double>(segments) / ok : 0.0},
+                          {"results", per_mesh}};
+    write_file_atomically(fs::path(o->output_dir) / "segment-all.json", summary.dump(1) + "\n");
+    if (!ctx.quiet)
+      fmt::print("segment-all: {} meshes, {} failed; {:.1f} segments and {:.3f} s per mesh ({:.0f} faces)\n",
+                 files.size(), failed, ok ? static_cast<double>(segments) / ok : 0.0, ok ? seconds / ok : 0.0,
+                 ok ? static_cast<double>(faces) / ok : 0.0);
+    return failed ? 2 : 0;
+  };
+}
+
+}  // namespace reebshape::cli

@@ -1,0 +1,76 @@
+#include "skeleton_options.hpp"
+
+namespace reebshape::cli {
+
+void add_skeleton_options(CLI::App& app, SkeletonOptions& o) {
+  app.add_option("--g", o.measure,
+                 "the measure whose minima are the constrictions: curvature, perimeter, area")
+      ->capture_default_str();
+  SkeletonParams& p = o.params;
+  app.add_option("--samples", p.sampling.samples_per_arc,
+                 "contours per arc (0: about the square root of the arc's vertex count, 4..128)");
+  app.add_flag("--every-vertex", o.every_vertex, "one contour between every two consecutive vertex values");
+  app.add_option("--curvature-radius", p.measures.curvature_radius,
+                 "curvature-index sphere radius, as a fraction of the contour's radius P/2pi")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--curvature-points", p.measures.curvature_points,
+                 "curvature-index evaluations per contour (0: at every contour point)")
+      ->capture_default_str();
+  app.add_option("--curvature-spacing", p.measures.curvature_spacing,
+                 "evaluate the curvature on contours this many contour radii apart (interpolated between)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--smoothing", p.constrictions.smoothing, "Gaussian smoothing of g(f), sigma in samples")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--prominence", p.constrictions.min_prominence,
+                 "smallest prominence of a constriction's minimum")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--end-margin", p.constrictions.end_margin,
+                 "ignore minima in this fraction of the arc's f-range at each end")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
+  app.add_option("--suppression", p.constrictions.suppression,
+                 "keep the deepest of minima closer than this many contour radii")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--girth-rise", p.constrictions.girth_rise,
+                 "a constriction's perimeter grows by this fraction on both sides within --neck-window")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--neck-window", p.constrictions.neck_window,
+                 "the neighbourhood of a constriction, in contour radii (P/2pi) along the skeleton")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--perimeter-tolerance", p.constrictions.perimeter_tolerance,
+                 "a constriction's perimeter is within this fraction of a local perimeter minimum")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
+SkeletonParams SkeletonOptions::resolved() const {
+  SkeletonParams p = params;
+  p.constriction_measure = measure_kind_from_name(measure);
+  p.sampling.every_vertex = every_vertex;
+  return p;
+}
+
+nlohmann::json SkeletonOptions::json() const {
+  return {{"measure", measure},
+          {"samples", params.sampling.samples_per_arc},
+          {"every_vertex", every_vertex},
+          {"curvature_radius", params.measures.curvature_radius},
+          {"curvature_points", params.measures.curvature_points},
+          {"curvature_spacing", params.measures.curvature_spacing},
+          {"smoothing", params.constrictions.smoothing},
+          {"prominence", params.constrictions.min_prominence},
+          {"end_margin", params.constrictions.end_margin},
+          {"neck_window", params.constrictions.neck_window},
+          {"girth_rise", params.constrictions.girth_rise},
+          {"perimeter_tolerance", params.constrictions.perimeter_tolerance},
+          {"suppression", params.constrictions.suppression}};
+}
+
+}  // namespace reebshape::cli

@@ -1,0 +1,83 @@
+// Topology-driven hierarchical segmentation on the enhanced topological skeleton, after Tierny,
+// Vandeborre, Daoudi, "Topology driven 3D mesh hierarchical segmentation" (SMI 2007): cut the
+// surface along the Reeb graph's arc boundaries and along the constriction contours, merge the
+// pieces by perceptual rules, and order what is left in a hierarchy from the shape's core.
+// Method, rules and departures: docs/segmentation.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "reebshape/skeleton/skeleton.hpp"
+
+namespace reebshape {
+
+struct SegmentationParams {
+  /// A piece below this fraction of its component's area merges into the neighbour it shares
+  /// the longest boundary with (bands left between a saddle and a nearby constriction, bumps).
+  double min_area = 0.01;
+  /// A piece that holds a maximum of f and no minimum (where the distance fronts from the feature
+  /// points collide: not a part a person names) merges into its longest-boundary neighbour, unless
+  /// a constriction bounds it.
+  bool merge_collision_caps = true;
+  /// 0: the method chooses (the finest level); K > 0: the finest level merged down to K segments
+  /// per mesh (smallest segment into its longest-boundary neighbour first).
+  int segments = 0;
+};
+
+/// Why two segments are separate.
+enum class CutKind : std::uint8_t {
+  node,         ///< a Reeb graph node's level (a topological transition)
+  constriction  ///< a constriction contour
+};
+
+/// One segment of one level of the hierarchy.
+struct Segment {
+  std::int32_t level = 0;
+  std::int32_t parent = -1;  ///< the segment of the level above that contains it; -1 at level 0
+  std::vector<std::int32_t> children;
+  std::size_t faces = 0;
+  double area = 0;
+  std::uint32_t component = 0;  ///< the graph component (mesh piece) it lies in
+  bool core = false;            ///< the core of its component (level >= 1)
+  /// The constrictions (indices into EnhancedSkeleton::constrictions) on its boundary.
+  std::vector<std::uint32_t> constrictions;
+  /// Length of its boundary with other segments of the same level.
+  double boundary_length = 0;
+};
+
+struct SegmentationLevel {
+  std::vector<std::int32_t> face_label;  ///< per input face: an id in [0, segment_count), file order
+  std::vector<std::int32_t> segments;    ///< the ids in `Segmentation::segments` of its segments
+};
+
+/// Levels: 0 = one segment per component; 1 = core and limbs; 2 = limbs cut at their topological
+/// transitions (Reeb nodes); 3 = every remaining constriction. Every level partitions the same
+/// faces; a level's segments are unions of the next level's.
+struct Segmentation {
+  std::vector<SegmentationLevel> levels;
+  std::vector<Segment> segments;  ///< all levels, level by level
+  /// Per input face: the raw piece (an (arc, band between constrictions) of the skeleton) holding
+  /// most of its area, before any merging.
+  std::vector<std::int32_t> raw_label;
+  std::size_t raw_pieces = 0;
+  std::size_t merged_small = 0, merged_caps = 0;
+  /// The level `SegmentationParams::segments` asked for (K segments), when it was given.
+  std::vector<std::int32_t> requested_label;
+  std::vector<std::string> notes;  ///< e.g. "no constriction and no Reeb node cut: one segment"
+};
+
+/// Segments `mesh` from its enhanced skeleton `sk` = compute_enhanced_skeleton(mesh, topology,
+/// field, graph, simplified, ...). `graph` is the unsimplified graph of (mesh, field);
+/// `simplified` its simplification if the skeleton was built on it.
+/// The cut is exact: the mesh is refined along every node level and every constriction level
+/// (cut_at_levels), each refined face gets its arc (the contour through its barycentre) and its
+/// band between the arc's constrictions, and each input face the piece holding most of its area.
+/// O(n log n) plus the refinement; no mesh is ever left unlabelled (faces with a repeated vertex
+/// id take a neighbour's label, or 0).
+Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const ScalarField& field,
+                          const ReebGraph& graph, const ReebSimplification* simplified,
+                          const EnhancedSkeleton& sk, const SegmentationParams& params = {});
+
+}  // namespace reebshape
