@@ -54,6 +54,10 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
                  "pieces below this fraction of their component's area merge into a neighbour")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--flat-cut", o.params.flat_cut,
+                 "drop a Reeb node cut whose border length^2 / smaller side's area exceeds this (0: keep all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("!--keep-caps", o.params.merge_collision_caps,
                "keep the pieces around maxima of f that hold no feature point (merged by default)");
   app.add_option("--level", o.level,
@@ -142,10 +146,11 @@ json hierarchy_json(const SegmentRun& run, const SegmentInputOptions& o) {
               {"skeleton", o.skeleton.json()},
               {"parameters",
                {{"merge_area", o.params.min_area},
+                {"flat_cut", o.params.flat_cut},
                 {"merge_caps", o.params.merge_collision_caps},
                 {"segments", o.params.segments}}},
               {"raw_pieces", s.raw_pieces},
-              {"merged", {{"small", s.merged_small}, {"caps", s.merged_caps}}},
+              {"merged", {{"small", s.merged_small}, {"caps", s.merged_caps}, {"flat", s.merged_flat}}},
               {"constrictions", run.skeleton.constrictions.size()},
               {"levels", levels},
               {"segments", segments},
@@ -318,7 +323,10 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
       ->check(CLI::PositiveNumber);
 
   return [o, &ctx]() {
-    if (!fs::is_directory(o->output_dir)) throw InputError(fmt::format("{}: not a folder", o->output_dir));
+    std::error_code ec;
+    fs::create_directories(o->output_dir, ec);
+    if (!fs::is_directory(o->output_dir))
+      throw InputError(fmt::format("{}: cannot create the folder{}", o->output_dir, ec ? ": " + ec.message() : ""));
     check_face_order(o->input);
     std::vector<fs::path> files;
     for (const std::string& in : o->inputs) {
@@ -402,6 +410,7 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
                           {"skeleton", o->skeleton.json()},
                           {"parameters",
                            {{"merge_area", o->params.min_area},
+                            {"flat_cut", o->params.flat_cut},
                             {"merge_caps", o->params.merge_collision_caps},
                             {"segments", o->params.segments},
                             {"segments_csv", o->segments_csv}}},

@@ -310,6 +310,27 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     }
   }
 
+  // Rule 3: cuts at Reeb nodes that do not separate a protrusion (long border, small side) go,
+  // worst first.
+  if (params.flat_cut > 0) {
+    for (;;) {
+      double worst = params.flat_cut;
+      u32 from = kInvalid, into = kInvalid;
+      for (u32 r = 0; r < rg.size(); ++r) {
+        if (!rg[r].alive) continue;
+        for (const auto& [n, b] : rg[r].borders) {
+          if (b.constriction > 0.5 * b.length || rg[n].area < rg[r].area || (rg[n].area == rg[r].area && n < r))
+            continue;  // r is the smaller side; constriction cuts stay
+          const double score = b.length * b.length / std::max(rg[r].area, 1e-300);
+          if (score > worst) worst = score, from = r, into = n;
+        }
+      }
+      if (from == kInvalid) break;
+      rg.merge(from, into);
+      ++out.merged_flat;
+    }
+  }
+
   // Level 3: the regions. Level 2: regions joined across constriction borders. Level 1: the core
   // (the level-2 part of largest area of each component, with the tipless dead ends around it)
   // and the limbs (connected sets of the other parts). Level 0: the components.

@@ -21,6 +21,11 @@ struct SegmentationParams {
   /// points collide: not a part a person names) merges into its longest-boundary neighbour, unless
   /// a constriction bounds it.
   bool merge_collision_caps = true;
+  /// A cut at a Reeb node (not at a constriction) is kept only where it separates a protrusion:
+  /// when border length^2 / (area of the smaller side) exceeds this, the smaller side is merged
+  /// into the other. An elongated part of girth P and length L scores about P / L; a cap of a
+  /// sphere 2 pi to 4 pi; a cut across a smooth body more. 0 keeps every node cut.
+  double flat_cut = 4.0;
   /// 0: the method chooses (the finest level); K > 0: the finest level merged down to K segments
   /// per mesh (smallest segment into its longest-boundary neighbour first).
   int segments = 0;
@@ -62,7 +67,7 @@ struct Segmentation {
   /// most of its area, before any merging.
   std::vector<std::int32_t> raw_label;
   std::size_t raw_pieces = 0;
-  std::size_t merged_small = 0, merged_caps = 0;
+  std::size_t merged_small = 0, merged_caps = 0, merged_flat = 0;
   /// The level `SegmentationParams::segments` asked for (K segments), when it was given.
   std::vector<std::int32_t> requested_label;
   std::vector<std::string> notes;  ///< e.g. "no constriction and no Reeb node cut: one segment"
