@@ -19,5 +19,6 @@ Runner add_generate_command(CLI::App& app, const Context& ctx);
 Runner add_field_command(CLI::App& app, const Context& ctx);
 Runner add_reeb_command(CLI::App& app, const Context& ctx);
 Runner add_skeleton_command(CLI::App& app, const Context& ctx);
+Runner add_eval_seg_command(CLI::App& app, const Context& ctx);
 
 }  // namespace reebshape::cli

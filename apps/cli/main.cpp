@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
       "the Reeb graph of a field: JSON, picture, Graphviz, VTK, per-face arcs");
   add(cli::add_skeleton_command, "skeleton",
       "the enhanced topological skeleton: contours, their measures, constrictions, joints and bones");
+  add(cli::add_eval_seg_command, "eval-seg",
+      "score segmentations with the Princeton benchmark metrics (Rand Index, GCE, LCE, Hamming, CD)");
   add(cli::add_generate_command, "generate", "write a test surface with known topology");
 
   try {
