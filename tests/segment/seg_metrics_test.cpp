@@ -86,11 +86,12 @@ double oracle_directional_hamming(const std::vector<int32_t>& s1, const std::vec
   return d / total;
 }
 
-std::vector<int32_t> random_labels(std::size_t n, int k, std::mt19937& rng) {
-  // Arbitrary, non-contiguous label values (negative ones too), k of them.
+/// k distinct label values over the faces: arbitrary int32 values (negative ones too) when `wide`, else
+/// small ones (-3..40, the lookup-table path).
+std::vector<int32_t> random_labels(std::size_t n, int k, std::mt19937& rng, bool wide = true) {
   std::vector<int32_t> values;
-  std::uniform_int_distribution<int32_t> any(std::numeric_limits<int32_t>::min(),
-                                             std::numeric_limits<int32_t>::max());
+  std::uniform_int_distribution<int32_t> any(wide ? std::numeric_limits<int32_t>::min() : -3,
+                                             wide ? std::numeric_limits<int32_t>::max() : 40);
   while (static_cast<int>(values.size()) < k) {
     const int32_t v = any(rng);
     if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
@@ -112,8 +113,8 @@ TEST(SegMetrics, RegionMetricsMatchBruteForce) {
     const Topology topo = compute_topology(mesh);
     for (int trial = 0; trial < 12; ++trial) {
       const int k1 = 1 + trial % 5, k2 = 1 + (trial * 3) % 7;
-      const auto a = random_labels(mesh.face_count(), k1, rng);
-      const auto b = random_labels(mesh.face_count(), k2, rng);
+      const auto a = random_labels(mesh.face_count(), k1, rng, trial % 2 == 0);
+      const auto b = random_labels(mesh.face_count(), k2, rng, trial % 3 == 0);
       for (const SegWeighting weighting :
            {SegWeighting::reference, SegWeighting::area, SegWeighting::faces}) {
         SCOPED_TRACE(::testing::Message() << "faces " << mesh.face_count() << " trial " << trial

@@ -36,24 +36,56 @@ struct Contingency {
   std::vector<Cell> cells;
 };
 
-Contingency build_contingency(const Mesh& mesh, std::span<const std::int32_t> s1,
-                              std::span<const std::int32_t> s2) {
-  std::unordered_map<std::int32_t, std::uint32_t> ids1, ids2;
-  std::vector<std::uint32_t> d1(s1.size()), d2(s2.size());
-  for (std::size_t f = 0; f < s1.size(); ++f) {
-    d1[f] = ids1.try_emplace(s1[f], static_cast<std::uint32_t>(ids1.size())).first->second;
-    d2[f] = ids2.try_emplace(s2[f], static_cast<std::uint32_t>(ids2.size())).first->second;
+/// Dense ids 0..k-1 for the labels, in order of first appearance: a lookup table when the labels span
+/// a small range (the benchmark's 0-based files), a hash map otherwise.
+std::vector<std::uint32_t> dense_ids(std::span<const std::int32_t> labels, std::size_t& count) {
+  std::vector<std::uint32_t> ids(labels.size());
+  count = 0;
+  if (labels.empty()) return ids;
+  const auto [lo, hi] = std::minmax_element(labels.begin(), labels.end());
+  const std::int64_t range = std::int64_t{*hi} - std::int64_t{*lo} + 1;
+  if (range <= std::max<std::int64_t>(1 << 16, static_cast<std::int64_t>(labels.size()))) {
+    std::vector<std::uint32_t> table(static_cast<std::size_t>(range), kInvalid);
+    for (std::size_t f = 0; f < labels.size(); ++f) {
+      std::uint32_t& id = table[static_cast<std::size_t>(std::int64_t{labels[f]} - *lo)];
+      if (id == kInvalid) id = static_cast<std::uint32_t>(count++);
+      ids[f] = id;
+    }
+  } else {
+    std::unordered_map<std::int32_t, std::uint32_t> map;
+    for (std::size_t f = 0; f < labels.size(); ++f)
+      ids[f] = map.try_emplace(labels[f], static_cast<std::uint32_t>(map.size())).first->second;
+    count = map.size();
   }
+  return ids;
+}
+
+Contingency build_contingency(std::span<const double> face_areas, std::span<const std::int32_t> s1,
+                              std::span<const std::int32_t> s2) {
   Contingency c;
-  c.segments1 = ids1.size();
-  c.segments2 = ids2.size();
-  std::unordered_map<std::uint64_t, std::uint32_t> cell_of;
+  const std::vector<std::uint32_t> d1 = dense_ids(s1, c.segments1), d2 = dense_ids(s2, c.segments2);
+  // Cell of each label pair that occurs: a dense k1 x k2 index when it is small, a hash map otherwise.
+  const std::uint64_t pairs = std::uint64_t{c.segments1} * c.segments2;
+  const bool dense = pairs <= std::max<std::uint64_t>(1 << 20, 4 * s1.size());
+  std::vector<std::uint32_t> dense_cell(dense ? pairs : 0, kInvalid);
+  std::unordered_map<std::uint64_t, std::uint32_t> sparse_cell;
   for (std::size_t f = 0; f < s1.size(); ++f) {
     const std::uint64_t key = std::uint64_t{d1[f]} * c.segments2 + d2[f];
-    const auto [it, inserted] = cell_of.try_emplace(key, static_cast<std::uint32_t>(c.cells.size()));
-    if (inserted) c.cells.push_back(Cell{d1[f], d2[f], 0, 0, 0});
-    Cell& cell = c.cells[it->second];
-    const double a = face_area(mesh, f);
+    std::uint32_t index = 0;
+    if (dense) {
+      std::uint32_t& slot = dense_cell[key];
+      if (slot == kInvalid) {
+        slot = static_cast<std::uint32_t>(c.cells.size());
+        c.cells.push_back(Cell{d1[f], d2[f], 0, 0, 0});
+      }
+      index = slot;
+    } else {
+      const auto [it, inserted] = sparse_cell.try_emplace(key, static_cast<std::uint32_t>(c.cells.size()));
+      if (inserted) c.cells.push_back(Cell{d1[f], d2[f], 0, 0, 0});
+      index = it->second;
+    }
+    Cell& cell = c.cells[index];
+    const double a = face_areas[f];
     cell.count += 1;
     cell.area += a;
     cell.area2 += a * a;
@@ -223,6 +255,14 @@ SegmentationCut compute_segmentation_cut(const Mesh& mesh, const Topology& topol
   return cut;
 }
 
+SegMeshGeometry compute_seg_geometry(const Mesh& mesh) {
+  SegMeshGeometry g;
+  g.face_area.resize(mesh.face_count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) g.face_area[f] = face_area(mesh, f);
+  g.avg_radius = average_radius(mesh);
+  return g;
+}
+
 double average_radius(const Mesh& mesh) {
   double area = 0;
   Vec3 centroid{0, 0, 0};
@@ -247,11 +287,14 @@ SegmentationScores score_segmentation(const Mesh& mesh, const Topology& topology
                                       std::span<const std::int32_t> candidate,
                                       const SegmentationCut& candidate_cut,
                                       std::span<const std::int32_t> reference,
-                                      const SegmentationCut& reference_cut, double avg_radius,
+                                      const SegmentationCut& reference_cut, const SegMeshGeometry& geometry,
                                       const SegMetricParams& params) {
   check_face_labels(mesh, candidate, "candidate segmentation");
   check_face_labels(mesh, reference, "reference segmentation");
-  const Contingency table = build_contingency(mesh, candidate, reference);
+  if (geometry.face_area.size() != mesh.face_count())
+    throw Error("score_segmentation: a SegMeshGeometry of another mesh");
+  const double avg_radius = geometry.avg_radius;
+  const Contingency table = build_contingency(geometry.face_area, candidate, reference);
   const Weights counts{params.weighting == SegWeighting::area};
   const Weights hamming{params.weighting != SegWeighting::faces};
 
@@ -304,11 +347,11 @@ SegmentationScores score_segmentation(const Mesh& mesh, const Topology& topology
   check_face_labels(mesh, candidate, "candidate segmentation");
   check_face_labels(mesh, reference, "reference segmentation");
   if (!params.cut_discrepancy)
-    return score_segmentation(mesh, topology, candidate, SegmentationCut{}, reference, SegmentationCut{}, 0.0,
-                              params);
+    return score_segmentation(mesh, topology, candidate, SegmentationCut{}, reference, SegmentationCut{},
+                              compute_seg_geometry(mesh), params);
   const SegmentationCut c1 = compute_segmentation_cut(mesh, topology, candidate);
   const SegmentationCut c2 = compute_segmentation_cut(mesh, topology, reference);
-  return score_segmentation(mesh, topology, candidate, c1, reference, c2, average_radius(mesh), params);
+  return score_segmentation(mesh, topology, candidate, c1, reference, c2, compute_seg_geometry(mesh), params);
 }
 
 AveragedScores average_scores(std::span<const SegmentationScores> scores) {
@@ -359,7 +402,7 @@ AveragedScores score_against_references(const Mesh& mesh, const Topology& topolo
                                         std::span<const std::vector<std::int32_t>> references,
                                         const SegMetricParams& params) {
   check_face_labels(mesh, candidate, "candidate segmentation");
-  const double radius = params.cut_discrepancy ? average_radius(mesh) : 0.0;
+  const SegMeshGeometry geometry = compute_seg_geometry(mesh);
   const SegmentationCut cut =
       params.cut_discrepancy ? compute_segmentation_cut(mesh, topology, candidate) : SegmentationCut{};
   std::vector<SegmentationScores> scores;
@@ -367,7 +410,7 @@ AveragedScores score_against_references(const Mesh& mesh, const Topology& topolo
     check_face_labels(mesh, reference, "reference segmentation");
     const SegmentationCut rcut =
         params.cut_discrepancy ? compute_segmentation_cut(mesh, topology, reference) : SegmentationCut{};
-    scores.push_back(score_segmentation(mesh, topology, candidate, cut, reference, rcut, radius, params));
+    scores.push_back(score_segmentation(mesh, topology, candidate, cut, reference, rcut, geometry, params));
   }
   return average_scores(scores);
 }
@@ -380,7 +423,7 @@ AveragedScores human_baseline(const Mesh& mesh, const Topology& topology,
     out = average_scores({});
     return out;
   }
-  const double radius = params.cut_discrepancy ? average_radius(mesh) : 0.0;
+  const SegMeshGeometry geometry = compute_seg_geometry(mesh);
   std::vector<SegmentationCut> cuts(references.size());
   for (std::size_t i = 0; i < references.size(); ++i) {
     check_face_labels(mesh, references[i], "reference segmentation");
@@ -392,7 +435,7 @@ AveragedScores human_baseline(const Mesh& mesh, const Topology& topology,
     for (std::size_t j = 0; j < references.size(); ++j)
       if (j != i)
         scores.push_back(score_segmentation(mesh, topology, references[i], cuts[i], references[j], cuts[j],
-                                            radius, params));
+                                            geometry, params));
     const AveragedScores a = average_scores(scores);
     out.count += a.count;
     out.cd_undefined += a.cd_undefined;

@@ -71,6 +71,14 @@ SegmentationCut compute_segmentation_cut(const Mesh& mesh, const Topology& topol
 /// normaliser of CD, like GAPS' R3Mesh::AverageRadius: face centroids weighted by face area).
 double average_radius(const Mesh& mesh);
 
+/// What scoring needs of the mesh itself, computed once per mesh: per face its area, and average_radius.
+struct SegMeshGeometry {
+  std::vector<double> face_area;
+  double avg_radius = 0;
+};
+
+SegMeshGeometry compute_seg_geometry(const Mesh& mesh);
+
 /// Number of distinct labels.
 std::size_t count_segments(std::span<const std::int32_t> labels);
 
@@ -80,12 +88,12 @@ SegmentationScores score_segmentation(const Mesh& mesh, const Topology& topology
                                       std::span<const std::int32_t> candidate,
                                       std::span<const std::int32_t> reference, const SegMetricParams& params);
 
-/// Same, with the cuts and the average radius computed beforehand (for many pairs on one mesh).
+/// Same, with the cuts and the mesh's geometry computed beforehand (for many pairs on one mesh).
 SegmentationScores score_segmentation(const Mesh& mesh, const Topology& topology,
                                       std::span<const std::int32_t> candidate,
                                       const SegmentationCut& candidate_cut,
                                       std::span<const std::int32_t> reference,
-                                      const SegmentationCut& reference_cut, double avg_radius,
+                                      const SegmentationCut& reference_cut, const SegMeshGeometry& geometry,
                                       const SegMetricParams& params);
 
 /// A mean of scores. NaN values of CD are left out of its mean and counted.
