@@ -269,6 +269,9 @@ TEST(SegMetrics, CutDiscrepancyOfTwoRingsOnACylinder) {
   const SegmentationCut cut = compute_segmentation_cut(mesh, topo, a);
   EXPECT_EQ(cut.edges.size(), 16u);  // one ring; boundary rings are not cuts
   EXPECT_EQ(cut.vertices.size(), 16u);
+  const SegmentationCut bare = compute_segmentation_cut(mesh, topo, a, false);
+  EXPECT_EQ(bare.edges, cut.edges);
+  EXPECT_TRUE(bare.distance.empty());
   // A diagonal shift within the edge-graph error: a ring cut against the same ring is 0.
   EXPECT_EQ(score_segmentation(mesh, topo, a, a, {}).cut_discrepancy, 0);
   // The boundary is never a cut: a labelling with a single segment has no cut at all.

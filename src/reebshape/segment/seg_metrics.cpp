@@ -232,7 +232,7 @@ std::size_t count_segments(std::span<const std::int32_t> labels) {
 }
 
 SegmentationCut compute_segmentation_cut(const Mesh& mesh, const Topology& topology,
-                                         std::span<const std::int32_t> labels) {
+                                         std::span<const std::int32_t> labels, bool with_distance) {
   check_face_labels(mesh, labels, "segmentation");
   SegmentationCut cut;
   std::vector<char> on_cut(mesh.vertex_count(), 0);
@@ -248,6 +248,7 @@ SegmentationCut compute_segmentation_cut(const Mesh& mesh, const Topology& topol
   }
   for (std::size_t v = 0; v < on_cut.size(); ++v)
     if (on_cut[v]) cut.vertices.push_back(static_cast<std::uint32_t>(v));
+  if (!with_distance) return cut;
   if (cut.vertices.empty())
     cut.distance.assign(mesh.vertex_count(), std::numeric_limits<double>::infinity());
   else
@@ -325,7 +326,7 @@ SegmentationScores score_segmentation(const Mesh& mesh, const Topology& topology
   }
   if (candidate_cut.distance.size() != mesh.vertex_count() ||
       reference_cut.distance.size() != mesh.vertex_count())
-    throw Error("score_segmentation: a SegmentationCut of another mesh");
+    throw Error("score_segmentation: a SegmentationCut of another mesh, or without distances");
   const double d12 = directional_cut_discrepancy(mesh, topology, candidate_cut, reference_cut);
   const double d21 = directional_cut_discrepancy(mesh, topology, reference_cut, candidate_cut);
   s.cut_discrepancy = (d12 + d21) / avg_radius;  // NaN when a cut cannot reach the other
@@ -408,8 +409,10 @@ AveragedScores score_against_references(const Mesh& mesh, const Topology& topolo
   std::vector<SegmentationScores> scores;
   for (const auto& reference : references) {
     check_face_labels(mesh, reference, "reference segmentation");
-    const SegmentationCut rcut =
-        params.cut_discrepancy ? compute_segmentation_cut(mesh, topology, reference) : SegmentationCut{};
+    // A candidate without cut needs no distances to the reference's cut (CD is 0 or undefined).
+    const SegmentationCut rcut = params.cut_discrepancy
+                                     ? compute_segmentation_cut(mesh, topology, reference, !cut.edges.empty())
+                                     : SegmentationCut{};
     scores.push_back(score_segmentation(mesh, topology, candidate, cut, reference, rcut, geometry, params));
   }
   return average_scores(scores);

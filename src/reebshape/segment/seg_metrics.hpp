@@ -64,8 +64,10 @@ struct SegmentationCut {
 /// Throws InputError unless labels.size() == mesh.face_count(); `what` names the labels in the message.
 void check_face_labels(const Mesh& mesh, std::span<const std::int32_t> labels, const char* what);
 
+/// `with_distance` false: the cut only, `distance` left empty (enough when the other segmentation has no
+/// cut: CD is then 0 or undefined whatever the distances).
 SegmentationCut compute_segmentation_cut(const Mesh& mesh, const Topology& topology,
-                                         std::span<const std::int32_t> labels);
+                                         std::span<const std::int32_t> labels, bool with_distance = true);
 
 /// Area-weighted mean Euclidean distance from the surface to its area-weighted centroid (the
 /// normaliser of CD, like GAPS' R3Mesh::AverageRadius: face centroids weighted by face area).
