@@ -373,7 +373,7 @@ Runner add_eval_seg_command(CLI::App& app, const Context& ctx) {
         fmt::print("  missing: {} model(s), scored as missing and left out of the means: {}{}\n",
                    by_model.missing, list, by_model.missing > shown ? ", ..." : "");
       }
-      if (by_model.cd_undefined_models > 0)
+      if (by_model.cd_undefined_models > 0 && !o->no_cd)
         fmt::print("  CD undefined (only one of the two has a cut) for every pair of {} model(s)\n",
                    by_model.cd_undefined_models);
 
