@@ -21,5 +21,6 @@ Runner add_reeb_command(CLI::App& app, const Context& ctx);
 Runner add_skeleton_command(CLI::App& app, const Context& ctx);
 Runner add_segment_command(CLI::App& app, const Context& ctx);
 Runner add_segment_all_command(CLI::App& app, const Context& ctx);
+Runner add_eval_seg_command(CLI::App& app, const Context& ctx);
 
 }  // namespace reebshape::cli

@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   add(cli::add_segment_command, "segment",
       "segment a mesh into parts (core, limbs, parts between constrictions) and their hierarchy");
   add(cli::add_segment_all_command, "segment-all", "segment every mesh of a folder (Princeton .seg files)");
+  add(cli::add_eval_seg_command, "eval-seg",
+      "score segmentations with the Princeton benchmark metrics (Rand Index, GCE, LCE, Hamming, CD)");
   add(cli::add_generate_command, "generate", "write a test surface with known topology");
 
   try {
