@@ -45,3 +45,10 @@ add_executable(bench_skeleton_cgal bench_skeleton_cgal.cpp)
 target_compile_options(bench_skeleton_cgal PRIVATE ${REEBSHAPE_WARNINGS})
 # Only the reader and the mesh checks: not the whole core, so it builds while other modules change.
 target_link_libraries(bench_skeleton_cgal PRIVATE reebshape::io reebshape::mesh CGAL::CGAL CGAL::Eigen3_support)
+
+# Segmentation baseline: CGAL's SDF segmentation (Surface_mesh_segmentation, default parameters)
+# over the Princeton benchmark models, one .seg per model. bench/run_segmentation.sh runs it.
+add_executable(seg_cgal_sdf seg_cgal_sdf.cpp)
+target_compile_options(seg_cgal_sdf PRIVATE ${REEBSHAPE_WARNINGS})
+# Only the reader and the mesh type, like bench_skeleton_cgal.
+target_link_libraries(seg_cgal_sdf PRIVATE reebshape::io reebshape::mesh CGAL::CGAL Threads::Threads)
