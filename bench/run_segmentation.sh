@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# The segmentation benchmark on the research shapes (Princeton segmentation benchmark models):
+# candidates' .seg files side by side in OUT_DIR, then the evaluation against the human ones.
+#
+# Data: ../shared/data/research/shapes-dev.tar.xz (relative to the repository), unpacked once into
+# BUILD_DIR/bench/shapes-dev (where bench_reeb and run_skeleton.sh unpack it; the .unpacked marker
+# says it is complete). When neither the archive nor an unpacked copy is there, the script says so
+# and exits 0. The models are those with human segmentations, i.e. a folder shapes/seg/<id>/ (190
+# of the 200; the springs have none); the mesh is shapes/meshes/<id>.off.
+#
+# Steps (one function each, called at the bottom in this order):
+#   1. run_cgal_sdf: BUILD_DIR/bench/seg_cgal_sdf (CGAL's SDF segmentation, default parameters:
+#      k = 5 clusters, smoothing lambda 0.26) writes OUT_DIR/cgal_sdf/<id>.seg, per-model times to
+#      OUT_DIR/cgal_sdf.times.csv and its log to OUT_DIR/cgal_sdf.log, then a summary line.
+#   2. run_reebshape_segment_all: `reebshape segment-all` into OUT_DIR/reebshape (to be written).
+#   3. run_eval_seg: `reebshape eval-seg` over the candidate folders (to be written).
+#
+# Usage: bench/run_segmentation.sh BUILD_DIR OUT_DIR
+#   environment: JOBS=2 (meshes segmented at a time by seg_cgal_sdf)
+#                NO_BUILD=1 (use the binaries already in BUILD_DIR)
+# A model CGAL cannot take (see bench/seg_cgal_sdf.cpp: e.g. faces Surface_mesh refuses) gets no
+# .seg file; it is listed in the log and in the CSV's error column, and the script goes on.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+if [ $# -ne 2 ]; then
+  echo "usage: bench/run_segmentation.sh BUILD_DIR OUT_DIR" >&2
+  exit 2
+fi
+BUILD=$1
+OUT=$2
+JOBS=${JOBS:-2}
+case "$BUILD" in /*) ;; *) BUILD=$ROOT/$BUILD ;; esac
+case "$OUT" in /*) ;; *) OUT=$PWD/$OUT ;; esac
+
+ARCHIVE=$ROOT/../shared/data/research/shapes-dev.tar.xz
+SHAPES_DIR=$BUILD/bench/shapes-dev
+SHAPES=$SHAPES_DIR/shapes
+
+# ---- data
+if [ ! -f "$SHAPES_DIR/.unpacked" ]; then
+  if [ ! -f "$ARCHIVE" ]; then
+    echo "run_segmentation: no $ARCHIVE (../shared/data absent): nothing to do" >&2
+    exit 0
+  fi
+  echo "run_segmentation: unpacking $ARCHIVE into $SHAPES_DIR" >&2
+  mkdir -p "$SHAPES_DIR"
+  tar -xJf "$ARCHIVE" -C "$SHAPES_DIR"
+  echo ok >"$SHAPES_DIR/.unpacked"
+fi
+if [ ! -d "$SHAPES/seg" ] || [ ! -d "$SHAPES/meshes" ]; then
+  echo "run_segmentation: $SHAPES has no seg/ and meshes/ folders" >&2
+  exit 1
+fi
+
+# The models with human segmentations, by id.
+MODELS=()
+while IFS= read -r id; do
+  if [ -f "$SHAPES/meshes/$id.off" ]; then
+    MODELS+=("$id")
+  else
+    echo "run_segmentation: $SHAPES/seg/$id has no mesh $SHAPES/meshes/$id.off: skipped" >&2
+  fi
+done < <(find "$SHAPES/seg" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | sort -n)
+[ "${#MODELS[@]}" -gt 0 ] || { echo "run_segmentation: no segmented models in $SHAPES" >&2; exit 1; }
+mkdir -p "$OUT"
+
+# ---- build
+if [ -z "${NO_BUILD:-}" ]; then
+  if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+    cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DREEBSHAPE_BUILD_BENCH=ON \
+      -DREEBSHAPE_BUILD_TESTS=OFF >/dev/null
+  fi
+  # One job: a CGAL program takes ~1.5 GB to compile.
+  cmake --build "$BUILD" --target seg_cgal_sdf -j 1 >/dev/null
+fi
+
+# ---- 1. CGAL's SDF segmentation
+run_cgal_sdf() {
+  local bin=$BUILD/bench/seg_cgal_sdf dir=$OUT/cgal_sdf times=$OUT/cgal_sdf.times.csv log=$OUT/cgal_sdf.log
+  [ -x "$bin" ] || { echo "run_segmentation: no $bin" >&2; return 1; }
+  local files=() id status=0
+  for id in "${MODELS[@]}"; do files+=("$SHAPES/meshes/$id.off"); done
+  mkdir -p "$dir"
+  echo "run_segmentation: CGAL SDF on ${#MODELS[@]} models, $JOBS at a time ($(date -u '+%Y-%m-%d %H:%M UTC'), load $(cut -d' ' -f1-3 /proc/loadavg))" >&2
+  local t0 t1
+  t0=$(date +%s.%N)
+  "$bin" --out "$dir" --times "$times" --jobs "$JOBS" "${files[@]}" 2>"$log" || status=$?
+  t1=$(date +%s.%N)
+  # Exit status 1: some models failed (listed in the log); anything else is the program's failure.
+  if [ "$status" -ne 0 ] && [ "$status" -ne 1 ]; then
+    echo "run_segmentation: seg_cgal_sdf exited with $status (see $log)" >&2
+    return 1
+  fi
+  grep 'FAILED' "$log" >&2 || true
+  python3 - "$times" "$(awk "BEGIN { print $t1 - $t0 }")" "$JOBS" <<'EOF'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+wall, jobs = float(sys.argv[2]), sys.argv[3]
+ok = [r for r in rows if not r["error"]]
+n = len(ok)
+mean = lambda k: sum(float(r[k]) for r in ok) / n if n else float("nan")
+segments = sum(int(r["segments"]) for r in ok)
+small = sum(int(r["small_segments"]) for r in ok)
+print(f"cgal_sdf: {n} of {len(rows)} models segmented ({len(rows) - n} failed), {wall:.0f} s wall clock on "
+      f"{jobs} jobs; per model: {mean('faces'):.0f} faces, {mean('seconds'):.2f} s "
+      f"({mean('cpu_seconds'):.2f} s CPU), {mean('segments'):.1f} segments; "
+      f"{sum(int(r['segments']) == 1 for r in ok)} models left whole; "
+      f"{small / segments if segments else float('nan'):.0%} of the segments under 1 % of the area")
+EOF
+}
+
+# ---- 2. reebshape's segmentation
+run_reebshape_segment_all() {
+  # TO BE WRITTEN: run `reebshape segment-all` over the same models ("${MODELS[@]}", meshes in
+  # $SHAPES/meshes/<id>.off) into $OUT/reebshape/<id>.seg (one 0-based label per face, in the
+  # OFF file's face order, as seg_cgal_sdf writes them). Its options are not settled yet.
+  echo "run_segmentation: reebshape segment-all: not wired up yet (bench/run_segmentation.sh)" >&2
+}
+
+# ---- 3. evaluation
+run_eval_seg() {
+  # TO BE WRITTEN: run `reebshape eval-seg` over the candidate folders ($OUT/cgal_sdf,
+  # $OUT/reebshape) against the human segmentations in $SHAPES/seg/<id>/ and print the table.
+  # Its options are not settled yet.
+  echo "run_segmentation: reebshape eval-seg: not wired up yet (bench/run_segmentation.sh)" >&2
+}
+
+run_cgal_sdf
+run_reebshape_segment_all
+run_eval_seg
