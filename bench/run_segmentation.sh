@@ -61,7 +61,7 @@ while IFS= read -r id; do
   else
     echo "run_segmentation: $SHAPES/seg/$id has no mesh $SHAPES/meshes/$id.off: skipped" >&2
   fi
-done < <(find "$SHAPES/seg" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | sort -n)
+done < <(find "$SHAPES/seg" -mindepth 1 -maxdepth 1 -xtype d -printf '%f\n' | sort -n)
 [ "${#MODELS[@]}" -gt 0 ] || { echo "run_segmentation: no segmented models in $SHAPES" >&2; exit 1; }
 mkdir -p "$OUT"
 
