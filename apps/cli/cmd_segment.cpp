@@ -58,8 +58,8 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
                  "drop a Reeb node cut whose border length^2 / smaller side's area exceeds this (0: keep all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("!--keep-caps", o.params.merge_collision_caps,
-               "keep the pieces around maxima of f that hold no feature point (merged by default)");
+  app.add_flag("--merge-caps", o.params.merge_collision_caps,
+               "merge the pieces around maxima of f that hold no feature point into a neighbour");
   app.add_option("--level", o.level,
                  "hierarchy level written: 0 components, 1 core and limbs, 2 parts between "
                  "topological transitions, 3 parts between constrictions")

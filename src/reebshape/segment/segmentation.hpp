@@ -20,12 +20,12 @@ struct SegmentationParams {
   /// A piece that holds a maximum of f and no minimum (where the distance fronts from the feature
   /// points collide: not a part a person names) merges into its longest-boundary neighbour, unless
   /// a constriction bounds it.
-  bool merge_collision_caps = true;
+  bool merge_collision_caps = false;
   /// A cut at a Reeb node (not at a constriction) is kept only where it separates a protrusion:
   /// when border length^2 / (area of the smaller side) exceeds this, the smaller side is merged
   /// into the other. An elongated part of girth P and length L scores about P / L; a cap of a
   /// sphere 2 pi to 4 pi; a cut across a smooth body more. 0 keeps every node cut.
-  double flat_cut = 4.0;
+  double flat_cut = 12.0;
   /// 0: the method chooses (the finest level); K > 0: the finest level merged down to K segments
   /// per mesh (smallest segment into its longest-boundary neighbour first).
   int segments = 0;
