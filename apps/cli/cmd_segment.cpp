@@ -54,8 +54,9 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
                  "pieces below this fraction of their component's area merge into a neighbour")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--flat-cut", o.params.flat_cut,
-                 "drop a Reeb node cut whose border length^2 / smaller side's area exceeds this (0: keep all)")
+  app.add_option(
+         "--flat-cut", o.params.flat_cut,
+         "drop a Reeb node cut whose border length^2 / smaller side's area exceeds this (0: keep all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--merge-caps", o.params.merge_collision_caps,
@@ -326,7 +327,8 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
     std::error_code ec;
     fs::create_directories(o->output_dir, ec);
     if (!fs::is_directory(o->output_dir))
-      throw InputError(fmt::format("{}: cannot create the folder{}", o->output_dir, ec ? ": " + ec.message() : ""));
+      throw InputError(
+          fmt::format("{}: cannot create the folder{}", o->output_dir, ec ? ": " + ec.message() : ""));
     check_face_order(o->input);
     std::vector<fs::path> files;
     for (const std::string& in : o->inputs) {

@@ -48,12 +48,18 @@ class RegionGraph {
     while (owner_[r] != r) r = owner_[r] = owner_[owner_[r]];
     return r;
   }
-  /// The neighbour sharing the longest boundary with `r` (kInvalid when it has none).
+  /// The neighbour sharing the longest boundary with `r` (kInvalid when it has none). Borders
+  /// that are mostly constriction contour count only when there is no other: a cut at a
+  /// constriction is the one a person draws, so a small piece goes across a node cut instead.
   u32 longest_border(u32 r) const {
     u32 best = kInvalid;
     double length = -1;
-    for (const auto& [n, b] : regions_[r].borders)
-      if (b.length > length) best = n, length = b.length;
+    bool best_constriction = true;
+    for (const auto& [n, b] : regions_[r].borders) {
+      const bool constriction = b.constriction > 0.5 * b.length;
+      if ((best_constriction && !constriction) || (constriction == best_constriction && b.length > length))
+        best = n, length = b.length, best_constriction = constriction;
+    }
     return best;
   }
   double constriction_border(u32 r) const {
@@ -249,6 +255,8 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     const bool last = raw.piece_band[p] == arc_levels[raw.piece_arc[p]].size();
     regions[p].has_minimum = !fg.nodes.empty() && first && fg.nodes[arc.lower].type == ReebNodeType::minimum;
     regions[p].has_maximum = !fg.nodes.empty() && last && fg.nodes[arc.upper].type == ReebNodeType::maximum;
+    // A piece that holds no input face's majority (a sliver of refined faces) is no region.
+    regions[p].alive = piece_faces[p] > 0;
   }
   // Borders from the mesh edges between faces of different pieces.
   for (std::size_t e = 0; e < topology.edges.size(); ++e) {
@@ -319,7 +327,8 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
       for (u32 r = 0; r < rg.size(); ++r) {
         if (!rg[r].alive) continue;
         for (const auto& [n, b] : rg[r].borders) {
-          if (b.constriction > 0.5 * b.length || rg[n].area < rg[r].area || (rg[n].area == rg[r].area && n < r))
+          if (b.constriction > 0.5 * b.length || rg[n].area < rg[r].area ||
+              (rg[n].area == rg[r].area && n < r))
             continue;  // r is the smaller side; constriction cuts stay
           const double score = b.length * b.length / std::max(rg[r].area, 1e-300);
           if (score > worst) worst = score, from = r, into = n;

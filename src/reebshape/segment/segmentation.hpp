@@ -16,7 +16,7 @@ namespace reebshape {
 struct SegmentationParams {
   /// A piece below this fraction of its component's area merges into the neighbour it shares
   /// the longest boundary with (bands left between a saddle and a nearby constriction, bumps).
-  double min_area = 0.01;
+  double min_area = 0.005;
   /// A piece that holds a maximum of f and no minimum (where the distance fronts from the feature
   /// points collide: not a part a person names) merges into its longest-boundary neighbour, unless
   /// a constriction bounds it.
