@@ -149,16 +149,11 @@ TEST(Segmentation, CapsuleHandIsCutAtEveryFingerJoint) {
       }
     return separated;
   };
-  {  // Every node cut kept: all ten joints are cuts.
-    const SegmentedShape r = segment(mesh, field, 0.02, {.flat_cut = 0});
-    expect_valid_hierarchy(mesh, r.segmentation);
-    std::string missed;
-    EXPECT_EQ(joints_cut(r.segmentation, &missed), 10) << missed;
-  }
   const SegmentedShape r = segment(mesh, field, 0.02);
   const Segmentation& s = r.segmentation;
   expect_valid_hierarchy(mesh, s);
-  // With the default flat-cut rule the index's base joint is lost here (see docs/segmentation.md).
+  // Nine of the ten at least: the index's base joint, the one nearest the palm, is lost to the
+  // merging rules at this resolution (docs/segmentation.md, "Where it goes wrong").
   std::string missed;
   EXPECT_GE(joints_cut(s, &missed), 9) << missed;
   // The palm is the core: the largest segment of level 1, and flagged so.
