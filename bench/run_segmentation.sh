@@ -12,8 +12,8 @@
 #   1. run_cgal_sdf: BUILD_DIR/bench/seg_cgal_sdf (CGAL's SDF segmentation, default parameters:
 #      k = 5 clusters, smoothing lambda 0.26) writes OUT_DIR/cgal_sdf/<id>.seg, per-model times to
 #      OUT_DIR/cgal_sdf.times.csv and its log to OUT_DIR/cgal_sdf.log, then a summary line.
-#   2. run_reebshape_segment_all: `reebshape segment-all` into OUT_DIR/reebshape (to be written).
-#   3. run_eval_seg: `reebshape eval-seg` over the candidate folders (to be written).
+#   2. run_reebshape_segment_all: `reebshape segment-all` into OUT_DIR/reebshape and, K per model from nseg.csv, OUT_DIR/reebshape_k.
+#   3. run_eval_seg: `reebshape eval-seg` over the three candidates and the human and one-segment baselines (OUT_DIR/eval.txt, eval.json).
 #
 # Usage: bench/run_segmentation.sh BUILD_DIR OUT_DIR
 #   environment: JOBS=2 (meshes segmented at a time by seg_cgal_sdf)
@@ -73,6 +73,7 @@ if [ -z "${NO_BUILD:-}" ]; then
   fi
   # One job: a CGAL program takes ~1.5 GB to compile.
   cmake --build "$BUILD" --target seg_cgal_sdf -j 1 >/dev/null
+  cmake --build "$BUILD" --target reebshape_cli >/dev/null
 fi
 
 # ---- 1. CGAL's SDF segmentation
@@ -110,22 +111,30 @@ print(f"cgal_sdf: {n} of {len(rows)} models segmented ({len(rows) - n} failed), 
 EOF
 }
 
-# ---- 2. reebshape's segmentation
+# ---- 2. reebshape's segmentation: the method's own count, and K per model from nseg.csv
 run_reebshape_segment_all() {
-  # TO BE WRITTEN: run `reebshape segment-all` over the same models ("${MODELS[@]}", meshes in
-  # $SHAPES/meshes/<id>.off) into $OUT/reebshape/<id>.seg (one 0-based label per face, in the
-  # OFF file's face order, as seg_cgal_sdf writes them). Its options are not settled yet.
-  echo "run_segmentation: reebshape segment-all: not wired up yet (bench/run_segmentation.sh)" >&2
+  local bin=$BUILD/reebshape files=() id
+  [ -x "$bin" ] || { echo "run_segmentation: no $bin" >&2; return 1; }
+  for id in "${MODELS[@]}"; do files+=("$SHAPES/meshes/$id.off"); done
+  echo "run_segmentation: reebshape segment-all on ${#MODELS[@]} models, one at a time (timing)" >&2
+  "$bin" -q segment-all -j 1 -o "$OUT/reebshape" "${files[@]}"
+  python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(f\"reebshape: {d['meshes']-d['failed']} of {d['meshes']} models, {d['mean_faces']:.0f} faces, {d['mean_seconds']:.3f} s, {d['mean_segments']:.1f} segments per model\")" "$OUT/reebshape/segment-all.json"
+  "$bin" -q segment-all -j "$JOBS" -o "$OUT/reebshape_k" --segments-csv "$SHAPES/nseg.csv" "${files[@]}"
 }
 
-# ---- 3. evaluation
+# ---- 3. evaluation: every candidate and the baselines, in one run
 run_eval_seg() {
-  # TO BE WRITTEN: run `reebshape eval-seg` over the candidate folders ($OUT/cgal_sdf,
-  # $OUT/reebshape) against the human segmentations in $SHAPES/seg/<id>/ and print the table.
-  # Its options are not settled yet.
-  echo "run_segmentation: reebshape eval-seg: not wired up yet (bench/run_segmentation.sh)" >&2
+  "$BUILD/reebshape" eval-seg --meshes "$SHAPES/meshes" --human "$SHAPES/seg" --classes "$SHAPES/classes.csv" \
+    --candidate "$OUT/reebshape" --name reebshape --candidate "$OUT/reebshape_k" --name reebshape-K \
+    --candidate "$OUT/cgal_sdf" --name cgal-sdf --baseline human --baseline one-segment \
+    --jobs "$JOBS" -o "$OUT/eval.json" | tee "$OUT/eval.txt"
 }
 
-run_cgal_sdf
+# CGAL's SDF takes ~10 minutes on the 2 cores: REUSE_SDF=1 keeps an earlier $OUT/cgal_sdf.
+if [ -n "${REUSE_SDF:-}" ] && [ -d "$OUT/cgal_sdf" ]; then
+  echo "run_segmentation: reusing $OUT/cgal_sdf" >&2
+else
+  run_cgal_sdf
+fi
 run_reebshape_segment_all
 run_eval_seg
