@@ -59,6 +59,15 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
          "drop a Reeb node cut whose border length^2 / smaller side's area exceeds this (0: keep all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--junction-growth", o.params.junction_growth,
+                 "cut a limb where its contours' perimeter grows by this factor within --junction-window "
+                 "(0: no junction cuts)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--junction-window", o.params.junction_window,
+                 "the distance, in contour radii along the skeleton, of --junction-growth")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_flag("--merge-caps", o.params.merge_collision_caps,
                "merge the pieces around maxima of f that hold no feature point into a neighbour");
   app.add_option("--level", o.level,
@@ -141,6 +150,12 @@ json hierarchy_json(const SegmentRun& run, const SegmentInputOptions& o) {
                         {"boundary_length", seg.boundary_length},
                         {"bounding_constrictions", bounds}});
   }
+  json junctions = json::array();
+  for (const JunctionCut& j : s.junctions) {
+    json contour = json::array();
+    for (const Vec3& p : j.contour) contour.push_back(vec_json(p));
+    junctions.push_back({{"arc", j.arc}, {"f", j.f}, {"perimeter", j.perimeter}, {"contour", contour}});
+  }
   json out = {{"format", "reebshape.segmentation/1"},
               {"mesh", {{"file", o.input.mesh}, {"faces", run.computed.mesh().face_count()}}},
               {"field", run.computed.field_json},
@@ -148,11 +163,14 @@ json hierarchy_json(const SegmentRun& run, const SegmentInputOptions& o) {
               {"parameters",
                {{"merge_area", o.params.min_area},
                 {"flat_cut", o.params.flat_cut},
+                {"junction_growth", o.params.junction_growth},
+                {"junction_window", o.params.junction_window},
                 {"merge_caps", o.params.merge_collision_caps},
                 {"segments", o.params.segments}}},
               {"raw_pieces", s.raw_pieces},
               {"merged", {{"small", s.merged_small}, {"caps", s.merged_caps}, {"flat", s.merged_flat}}},
               {"constrictions", run.skeleton.constrictions.size()},
+              {"junction_cuts", junctions},
               {"levels", levels},
               {"segments", segments},
               {"notes", s.notes},
@@ -180,6 +198,8 @@ Image render_segmentation(const SegmentRun& run, const std::vector<std::int32_t>
   params.overlay.show_hidden = false;
   for (const Constriction& k : run.skeleton.constrictions)
     params.overlay.polylines.push_back({k.contour, {230, 40, 40}, 2.0, k.closed});
+  for (const JunctionCut& j : run.segmentation.junctions)
+    params.overlay.polylines.push_back({j.contour, {40, 40, 40}, 2.0, j.closed});
   return render_mesh(run.computed.mesh(), params);
 }
 
@@ -288,8 +308,9 @@ Runner add_segment_command(CLI::App& app, const Context& ctx) {
 
     if (!ctx.quiet) {
       const Segmentation& s = run.segmentation;
-      fmt::print("{}: {} raw pieces ({}), segments per level:", o->input.mesh, s.raw_pieces,
-                 plural(run.skeleton.constrictions.size(), "constriction", "constrictions"));
+      fmt::print("{}: {} raw pieces ({}, {}), segments per level:", o->input.mesh, s.raw_pieces,
+                 plural(run.skeleton.constrictions.size(), "constriction", "constrictions"),
+                 plural(s.junctions.size(), "junction cut", "junction cuts"));
       for (std::size_t l = 0; l < s.levels.size(); ++l) fmt::print(" {}", s.levels[l].segments.size());
       fmt::print(
           "; written: {} segments{}\n", segment_count(labels),
@@ -413,6 +434,8 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
                           {"parameters",
                            {{"merge_area", o->params.min_area},
                             {"flat_cut", o->params.flat_cut},
+                            {"junction_growth", o->params.junction_growth},
+                            {"junction_window", o->params.junction_window},
                             {"merge_caps", o->params.merge_collision_caps},
                             {"segments", o->params.segments},
                             {"segments_csv", o->segments_csv}}},

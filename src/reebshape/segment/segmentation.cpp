@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
+#include <optional>
 #include <numeric>
 #include <queue>
 #include <unordered_map>
@@ -206,6 +208,45 @@ std::vector<i32> compact(std::span<const u32> face_region, std::vector<u32>* reg
   return out;
 }
 
+/// The junction cut of one arc, if any (SegmentationParams::junction_growth).
+std::optional<JunctionCut> find_junction(const ReebGraph& graph, const EnhancedSkeleton& sk, u32 a,
+                                         const SegmentationParams& params) {
+  const SkeletonArc& arc = sk.arcs[a];
+  const std::size_t n = arc.samples.size();
+  if (n < 6 || params.junction_growth <= 1) return std::nullopt;
+  const ReebNodeType low = graph.nodes[graph.arcs[a].lower].type;
+  const ReebNodeType high = graph.nodes[graph.arcs[a].upper].type;
+  // Walk from the extremum end (the minimum first when both ends are extrema).
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (low != ReebNodeType::minimum) {
+    if (high != ReebNodeType::maximum) return std::nullopt;
+    std::reverse(order.begin(), order.end());
+  }
+  std::vector<double> travel(n, 0), perimeter(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    perimeter[i] = arc.measures[order[i]].perimeter;
+    if (i) travel[i] = travel[i - 1] + norm(arc.samples[order[i]].centroid - arc.samples[order[i - 1]].centroid);
+  }
+  // growth(i): the largest perimeter within the window ahead of i, over P_i.
+  const auto growth = [&](std::size_t i) {
+    const double reach = travel[i] + params.junction_window * perimeter[i] / (2 * std::numbers::pi);
+    double most = perimeter[i];
+    for (std::size_t j = i + 1; j < n && travel[j] <= reach; ++j) most = std::max(most, perimeter[j]);
+    return perimeter[i] > 0 ? most / perimeter[i] : 0.0;
+  };
+  std::size_t i = 0;
+  while (i < n && growth(i) >= params.junction_growth) ++i;  // the tip's cap
+  for (; i + 1 < n; ++i) {
+    if (growth(i) < params.junction_growth) continue;
+    // Too near the far node: the node's own cut is there.
+    if (static_cast<double>(i) > 0.9 * static_cast<double>(n - 1)) return std::nullopt;
+    const ContourSample& c = arc.samples[order[i]];
+    return JunctionCut{a, static_cast<u32>(order[i]), c.f, perimeter[i], c.polyline, c.closed};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const ScalarField& field,
@@ -233,7 +274,25 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     }
   }
 
+  // Junction cuts join the constrictions as cut levels (they are strong borders too).
   Segmentation out;
+  std::vector<std::vector<bool>> arc_level_is_constriction(fg.arcs.size());
+  for (u32 a = 0; a < fg.arcs.size(); ++a) arc_level_is_constriction[a].assign(arc_levels[a].size(), true);
+  for (u32 a = 0; a < fg.arcs.size(); ++a) {
+    const std::optional<JunctionCut> cut = find_junction(fg, sk, a, params);
+    if (!cut) continue;
+    // Not next to a constriction of the arc (that cut is already there).
+    const bool near = std::any_of(arc_constrictions[a].begin(), arc_constrictions[a].end(), [&](u32 c) {
+      const Constriction& k = sk.constrictions[c];
+      return std::abs(static_cast<double>(k.sample) - static_cast<double>(cut->sample)) <= 2;
+    });
+    if (near) continue;
+    const auto at = std::lower_bound(arc_levels[a].begin(), arc_levels[a].end(), cut->f) - arc_levels[a].begin();
+    arc_levels[a].insert(arc_levels[a].begin() + at, cut->f);
+    arc_constrictions[a].insert(arc_constrictions[a].begin() + at, kInvalid);
+    arc_level_is_constriction[a].insert(arc_level_is_constriction[a].begin() + at, false);
+    out.junctions.push_back(*cut);
+  }
   const RawPieces raw = cut_raw_pieces(mesh, topology, field, graph, simplified, arc_levels);
   out.raw_label = raw.face_piece;
   const std::size_t np = raw.piece_arc.size();
@@ -481,6 +540,7 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
   // A constriction bounds the segments on its two sides when they differ at that level.
   for (u32 a = 0; a < fg.arcs.size(); ++a)
     for (std::size_t k = 0; k < arc_constrictions[a].size(); ++k) {
+      if (arc_constrictions[a][k] == kInvalid) continue;  // a junction cut
       const auto below = raw.id.find({a, static_cast<u32>(k)});
       const auto above = raw.id.find({a, static_cast<u32>(k + 1)});
       if (below == raw.id.end() || above == raw.id.end()) continue;

@@ -26,9 +26,23 @@ struct SegmentationParams {
   /// into the other. An elongated part of girth P and length L scores about P / L; a cap of a
   /// sphere 2 pi to 4 pi; a cut across a smooth body more. 0 keeps every node cut.
   double flat_cut = 12.0;
+  /// Junction cuts: walking an arc from its extremum (a tip), past the tip's cap, the first
+  /// contour whose perimeter grows by this factor within `junction_window` contour radii of
+  /// centroid travel is where a limb meets a body without narrowing (a table's leg meeting its
+  /// top, a finger the palm): the arc is cut there. 0: no junction cuts.
+  double junction_growth = 1.5;
+  double junction_window = 2.0;
   /// 0: the method chooses (the finest level); K > 0: the finest level merged down to K segments
   /// per mesh (smallest segment into its longest-boundary neighbour first).
   int segments = 0;
+};
+
+/// A cut where a limb meets a body (see SegmentationParams::junction_growth).
+struct JunctionCut {
+  std::uint32_t arc = 0, sample = 0;
+  double f = 0, perimeter = 0;
+  std::vector<Vec3> contour;
+  bool closed = false;
 };
 
 /// Why two segments are separate.
@@ -70,6 +84,7 @@ struct Segmentation {
   std::size_t merged_small = 0, merged_caps = 0, merged_flat = 0;
   /// The level `SegmentationParams::segments` asked for (K segments), when it was given.
   std::vector<std::int32_t> requested_label;
+  std::vector<JunctionCut> junctions;  ///< the junction cuts made
   std::vector<std::string> notes;  ///< e.g. "no constriction and no Reeb node cut: one segment"
 };
 
