@@ -22,10 +22,13 @@ namespace {
 using u32 = std::uint32_t;
 using i32 = std::int32_t;
 
-/// The boundary between two regions: its length, and how much of it is constriction contour.
+/// The boundary between two regions: its length, and how much of it is constriction contour or
+/// junction cut (the strong cuts, which the merging rules keep).
 struct Border {
   double length = 0;
   double constriction = 0;
+  double junction = 0;
+  bool strong() const { return constriction + junction > 0.5 * length; }
 };
 
 /// What the merging rules need to know of a region (a union of raw pieces).
@@ -58,15 +61,15 @@ class RegionGraph {
     double length = -1;
     bool best_constriction = true;
     for (const auto& [n, b] : regions_[r].borders) {
-      const bool constriction = b.constriction > 0.5 * b.length;
+      const bool constriction = b.strong();
       if ((best_constriction && !constriction) || (constriction == best_constriction && b.length > length))
         best = n, length = b.length, best_constriction = constriction;
     }
     return best;
   }
-  double constriction_border(u32 r) const {
+  double strong_border(u32 r) const {
     double c = 0;
-    for (const auto& [n, b] : regions_[r].borders) c += b.constriction;
+    for (const auto& [n, b] : regions_[r].borders) c += b.constriction + b.junction;
     return c;
   }
   /// Merges region `from` into region `into` (both alive, distinct).
@@ -83,6 +86,7 @@ class RegionGraph {
       Border& mine = b.borders[n];
       mine.length += border.length;
       mine.constriction += border.constriction;
+      mine.junction += border.junction;
       other.borders[into] = mine;
     }
     b.borders.erase(from);
@@ -327,11 +331,15 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
         const u32 a = static_cast<u32>(raw.face_piece[faces[i]]);
         const u32 b = static_cast<u32>(raw.face_piece[faces[j]]);
         if (a == b) continue;
-        const bool constriction = raw.piece_arc[a] == raw.piece_arc[b];
+        // Pieces of one arc meet at one of its cut levels: a constriction or a junction cut.
+        const bool same_arc = raw.piece_arc[a] == raw.piece_arc[b];
+        const bool constriction =
+            same_arc && arc_level_is_constriction[raw.piece_arc[a]][std::min(raw.piece_band[a], raw.piece_band[b])];
         for (const auto [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
           Border& border = regions[x].borders[y];
           border.length += length;
           if (constriction) border.constriction += length;
+          if (same_arc && !constriction) border.junction += length;
         }
       }
   }
@@ -348,7 +356,7 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     for (bool changed = true; changed;) {
       changed = false;
       for (u32 r = 0; r < rg.size(); ++r) {
-        if (!rg[r].alive || !rg[r].has_maximum || rg[r].has_minimum || rg.constriction_border(r) > 0)
+        if (!rg[r].alive || !rg[r].has_maximum || rg[r].has_minimum || rg.strong_border(r) > 0)
           continue;
         const u32 into = rg.longest_border(r);
         if (into == kInvalid) continue;
@@ -386,9 +394,9 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
       for (u32 r = 0; r < rg.size(); ++r) {
         if (!rg[r].alive) continue;
         for (const auto& [n, b] : rg[r].borders) {
-          if (b.constriction > 0.5 * b.length || rg[n].area < rg[r].area ||
+          if (b.strong() || rg[n].area < rg[r].area ||
               (rg[n].area == rg[r].area && n < r))
-            continue;  // r is the smaller side; constriction cuts stay
+            continue;  // r is the smaller side; constriction and junction cuts stay
           const double score = b.length * b.length / std::max(rg[r].area, 1e-300);
           if (score > worst) worst = score, from = r, into = n;
         }
