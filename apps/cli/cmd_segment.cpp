@@ -59,6 +59,8 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
          "drop a Reeb node cut whose border length^2 / smaller side's area exceeds this (0: keep all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--flat-cut-whole-border", o.params.flat_cut_whole_border,
+               "--flat-cut scores a region's node borders together, not each alone (furniture: better)");
   app.add_option("--junction-growth", o.params.junction_growth,
                  "cut a limb where its contours' perimeter grows by this factor within --junction-window "
                  "(0: no junction cuts)")
@@ -163,6 +165,7 @@ json hierarchy_json(const SegmentRun& run, const SegmentInputOptions& o) {
               {"parameters",
                {{"merge_area", o.params.min_area},
                 {"flat_cut", o.params.flat_cut},
+                {"flat_cut_whole_border", o.params.flat_cut_whole_border},
                 {"junction_growth", o.params.junction_growth},
                 {"junction_window", o.params.junction_window},
                 {"merge_caps", o.params.merge_collision_caps},
@@ -434,6 +437,7 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
                           {"parameters",
                            {{"merge_area", o->params.min_area},
                             {"flat_cut", o->params.flat_cut},
+                            {"flat_cut_whole_border", o->params.flat_cut_whole_border},
                             {"junction_growth", o->params.junction_growth},
                             {"junction_window", o->params.junction_window},
                             {"merge_caps", o->params.merge_collision_caps},

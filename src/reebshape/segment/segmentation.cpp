@@ -5,8 +5,8 @@
 #include <limits>
 #include <map>
 #include <numbers>
-#include <optional>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -230,7 +230,8 @@ std::optional<JunctionCut> find_junction(const ReebGraph& graph, const EnhancedS
   std::vector<double> travel(n, 0), perimeter(n);
   for (std::size_t i = 0; i < n; ++i) {
     perimeter[i] = arc.measures[order[i]].perimeter;
-    if (i) travel[i] = travel[i - 1] + norm(arc.samples[order[i]].centroid - arc.samples[order[i - 1]].centroid);
+    if (i)
+      travel[i] = travel[i - 1] + norm(arc.samples[order[i]].centroid - arc.samples[order[i - 1]].centroid);
   }
   // growth(i): the largest perimeter within the window ahead of i, over P_i.
   const auto growth = [&](std::size_t i) {
@@ -291,7 +292,8 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
       return std::abs(static_cast<double>(k.sample) - static_cast<double>(cut->sample)) <= 2;
     });
     if (near) continue;
-    const auto at = std::lower_bound(arc_levels[a].begin(), arc_levels[a].end(), cut->f) - arc_levels[a].begin();
+    const auto at =
+        std::lower_bound(arc_levels[a].begin(), arc_levels[a].end(), cut->f) - arc_levels[a].begin();
     arc_levels[a].insert(arc_levels[a].begin() + at, cut->f);
     arc_constrictions[a].insert(arc_constrictions[a].begin() + at, kInvalid);
     arc_level_is_constriction[a].insert(arc_level_is_constriction[a].begin() + at, false);
@@ -334,7 +336,8 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
         // Pieces of one arc meet at one of its cut levels: a constriction or a junction cut.
         const bool same_arc = raw.piece_arc[a] == raw.piece_arc[b];
         const bool constriction =
-            same_arc && arc_level_is_constriction[raw.piece_arc[a]][std::min(raw.piece_band[a], raw.piece_band[b])];
+            same_arc &&
+            arc_level_is_constriction[raw.piece_arc[a]][std::min(raw.piece_band[a], raw.piece_band[b])];
         for (const auto [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
           Border& border = regions[x].borders[y];
           border.length += length;
@@ -356,8 +359,7 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     for (bool changed = true; changed;) {
       changed = false;
       for (u32 r = 0; r < rg.size(); ++r) {
-        if (!rg[r].alive || !rg[r].has_maximum || rg[r].has_minimum || rg.strong_border(r) > 0)
-          continue;
+        if (!rg[r].alive || !rg[r].has_maximum || rg[r].has_minimum || rg.strong_border(r) > 0) continue;
         const u32 into = rg.longest_border(r);
         if (into == kInvalid) continue;
         rg.merge(r, into);
@@ -385,21 +387,32 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     }
   }
 
-  // Rule 3: cuts at Reeb nodes that do not separate a protrusion (long border, small side) go,
-  // worst first.
+  // Rule 3: cuts at Reeb nodes that do not separate a protrusion go, worst first. A region's
+  // score is (its node-cut border)^2 / its area: one border (a limb) or all of them (a patch of a
+  // flat body cut by several node cuts), as params.flat_cut_whole_border says.
   if (params.flat_cut > 0) {
     for (;;) {
       double worst = params.flat_cut;
       u32 from = kInvalid, into = kInvalid;
       for (u32 r = 0; r < rg.size(); ++r) {
         if (!rg[r].alive) continue;
+        double weak = 0, longest = 0;
+        u32 across = kInvalid;
         for (const auto& [n, b] : rg[r].borders) {
-          if (b.strong() || rg[n].area < rg[r].area ||
-              (rg[n].area == rg[r].area && n < r))
-            continue;  // r is the smaller side; constriction and junction cuts stay
-          const double score = b.length * b.length / std::max(rg[r].area, 1e-300);
-          if (score > worst) worst = score, from = r, into = n;
+          if (b.strong()) continue;  // constriction and junction cuts stay
+          if (!params.flat_cut_whole_border) {
+            if (rg[n].area < rg[r].area || (rg[n].area == rg[r].area && n < r))
+              continue;  // r the smaller side
+            const double score = b.length * b.length / std::max(rg[r].area, 1e-300);
+            if (score > worst) worst = score, from = r, into = n;
+            continue;
+          }
+          weak += b.length;
+          if (b.length > longest) longest = b.length, across = n;
         }
+        if (!params.flat_cut_whole_border || across == kInvalid) continue;
+        const double score = weak * weak / std::max(rg[r].area, 1e-300);
+        if (score > worst) worst = score, from = r, into = across;
       }
       if (from == kInvalid) break;
       rg.merge(from, into);

@@ -26,6 +26,8 @@ struct SegmentationParams {
   /// into the other. An elongated part of girth P and length L scores about P / L; a cap of a
   /// sphere 2 pi to 4 pi; a cut across a smooth body more. 0 keeps every node cut.
   double flat_cut = 12.0;
+  /// Score a region by all its node-cut borders together (true) or each border alone (false).
+  bool flat_cut_whole_border = false;
   /// Junction cuts: walking an arc from its extremum (a tip), past the tip's cap, the first
   /// contour whose perimeter grows by this factor within `junction_window` contour radii of
   /// centroid travel is where a limb meets a body without narrowing (a table's leg meeting its
@@ -85,7 +87,7 @@ struct Segmentation {
   /// The level `SegmentationParams::segments` asked for (K segments), when it was given.
   std::vector<std::int32_t> requested_label;
   std::vector<JunctionCut> junctions;  ///< the junction cuts made
-  std::vector<std::string> notes;  ///< e.g. "no constriction and no Reeb node cut: one segment"
+  std::vector<std::string> notes;      ///< e.g. "no constriction and no Reeb node cut: one segment"
 };
 
 /// Segments `mesh` from its enhanced skeleton `sk` = compute_enhanced_skeleton(mesh, topology,
