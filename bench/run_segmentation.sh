@@ -14,6 +14,7 @@
 #      OUT_DIR/cgal_sdf.times.csv and its log to OUT_DIR/cgal_sdf.log, then a summary line.
 #   2. run_reebshape_segment_all: `reebshape segment-all` into OUT_DIR/reebshape and, K per model from nseg.csv, OUT_DIR/reebshape_k.
 #   3. run_eval_seg: `reebshape eval-seg` over the three candidates and the human and one-segment baselines (OUT_DIR/eval.txt, eval.json).
+#   4. run_timing: one model per class, reebshape (5 runs) and CGAL's SDF (3 runs) one at a time, medians (NO_TIMING=1 skips).
 #
 # Usage: bench/run_segmentation.sh BUILD_DIR OUT_DIR
 #   environment: JOBS=2 (meshes segmented at a time by seg_cgal_sdf)
@@ -130,6 +131,46 @@ run_eval_seg() {
     --jobs "$JOBS" -o "$OUT/eval.json" | tee "$OUT/eval.txt"
 }
 
+# ---- 4. time, side by side on one core: the first segmented model of each class, reebshape
+# (segment-all -j 1, end to end per model: read, field, graph, skeleton, segmentation) REPEAT
+# times and CGAL's SDF (sdf_values + segmentation) REPEAT_SDF times; medians per model.
+run_timing() {
+  local repeat=${REPEAT:-5} repeat_sdf=${REPEAT_SDF:-3} files=() seen="" id cls r
+  for id in "${MODELS[@]}"; do
+    cls=$(awk -F, -v id="$id" '$1 == id { print $2 }' "$SHAPES/classes.csv")
+    case " $seen " in *" $cls "*) ;; *) seen="$seen $cls"; files+=("$SHAPES/meshes/$id.off") ;; esac
+  done
+  mkdir -p "$OUT/timing"
+  for r in $(seq "$repeat"); do
+    "$BUILD/reebshape" -q segment-all -j 1 -o "$OUT/timing/reebshape_$r" "${files[@]}"
+  done
+  for r in $(seq "$repeat_sdf"); do
+    "$BUILD/bench/seg_cgal_sdf" --jobs 1 --out "$OUT/timing/sdf_$r" --times "$OUT/timing/sdf_$r.csv" "${files[@]}" 2>/dev/null
+  done
+  python3 - "$OUT/timing" "$repeat" "$repeat_sdf" <<'EOF2'
+import csv, json, statistics, sys, os
+d, rep, rep_sdf = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+ours, faces = {}, {}
+for r in range(1, rep + 1):
+    for x in json.load(open(os.path.join(d, f"reebshape_{r}", "segment-all.json")))["results"]:
+        if "seconds" in x:
+            k = os.path.basename(x["file"]); ours.setdefault(k, []).append(x["seconds"]); faces[k] = x["faces"]
+sdf = {}
+for r in range(1, rep_sdf + 1):
+    for x in csv.DictReader(open(os.path.join(d, f"sdf_{r}.csv"))):
+        if not x["error"]:
+            sdf.setdefault(os.path.basename(x["mesh"]), []).append(float(x["seconds"]))
+print("| model | faces | reebshape s (median of %d) | CGAL SDF s (median of %d) | ratio |" % (rep, rep_sdf))
+print("|---|---|---|---|---|")
+ro, rs = [], []
+for k in sorted(ours, key=lambda k: int(k.split('.')[0])):
+    o = statistics.median(ours[k]); s = statistics.median(sdf.get(k, [float('nan')]))
+    ro.append(o); rs.append(s)
+    print(f"| {k} | {faces[k]} | {o:.3f} | {s:.2f} | {s / o:.1f}x |")
+print(f"| mean | {sum(faces.values()) / len(faces):.0f} | {sum(ro) / len(ro):.3f} | {sum(rs) / len(rs):.2f} | {sum(rs) / sum(ro):.1f}x |")
+EOF2
+}
+
 # CGAL's SDF takes ~10 minutes on the 2 cores: REUSE_SDF=1 keeps an earlier $OUT/cgal_sdf.
 if [ -n "${REUSE_SDF:-}" ] && [ -d "$OUT/cgal_sdf" ]; then
   echo "run_segmentation: reusing $OUT/cgal_sdf" >&2
@@ -138,3 +179,4 @@ else
 fi
 run_reebshape_segment_all
 run_eval_seg
+[ -n "${NO_TIMING:-}" ] || run_timing
