@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "cgal_surface_mesh.hpp"
 #include "proc_status.hpp"
 #include "reebshape/io/read_mesh.hpp"
 #include "reebshape/mesh/analysis.hpp"
@@ -50,7 +51,6 @@ namespace {
 
 using Kernel = CGAL::Simple_cartesian<double>;
 using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
-using VertexIndex = SurfaceMesh::Vertex_index;
 using Skeletonization = CGAL::Mean_curvature_flow_skeletonization<SurfaceMesh>;
 using Skeleton = Skeletonization::Skeleton;
 using Clock = std::chrono::steady_clock;
@@ -164,21 +164,7 @@ int main(int argc, char** argv) {
 
   const auto t_convert = Clock::now();
   SurfaceMesh sm;
-  std::vector<VertexIndex> vmap(mesh.vertex_count(), SurfaceMesh::null_vertex());
-  for (const reebshape::Triangle& t : mesh.triangles)
-    for (const std::uint32_t v : t)
-      if (vmap[v] == SurfaceMesh::null_vertex()) vmap[v] = VertexIndex(0);  // referenced
-  sm.reserve(static_cast<SurfaceMesh::size_type>(mesh.vertex_count()),
-             static_cast<SurfaceMesh::size_type>(3 * mesh.face_count() / 2),
-             static_cast<SurfaceMesh::size_type>(mesh.face_count()));
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    if (vmap[v] == SurfaceMesh::null_vertex()) continue;
-    const reebshape::Vec3& p = mesh.positions[v];
-    vmap[v] = sm.add_vertex(Kernel::Point_3(p.x, p.y, p.z));
-  }
-  std::size_t refused = 0;
-  for (const reebshape::Triangle& t : mesh.triangles)
-    refused += sm.add_face(vmap[t[0]], vmap[t[1]], vmap[t[2]]) == SurfaceMesh::null_face();
+  const std::size_t refused = reebshape::bench::copy_to_surface_mesh(mesh, sm);
   const double convert_seconds = since(t_convert);
   if (refused > 0)
     return fail(path, faces,

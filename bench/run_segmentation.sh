@@ -14,7 +14,8 @@
 #      OUT_DIR/cgal_sdf.times.csv and its log to OUT_DIR/cgal_sdf.log, then a summary line.
 #   2. run_reebshape_segment_all: `reebshape segment-all` into OUT_DIR/reebshape and, K per model from nseg.csv, OUT_DIR/reebshape_k.
 #   3. run_eval_seg: `reebshape eval-seg` over the three candidates and the human and one-segment baselines (OUT_DIR/eval.txt, eval.json).
-#   4. run_timing: one model per class, reebshape (5 runs) and CGAL's SDF (3 runs) one at a time, medians (NO_TIMING=1 skips).
+#   4. run_timing: one model per class, reebshape (5 runs) and CGAL's SDF (3 runs) one at a time, medians.
+#   STEPS="sdf reebshape eval timing" (the default) picks steps.
 #
 # Usage: bench/run_segmentation.sh BUILD_DIR OUT_DIR
 #   environment: JOBS=2 (meshes segmented at a time by seg_cgal_sdf)
@@ -171,12 +172,16 @@ print(f"| mean | {sum(faces.values()) / len(faces):.0f} | {sum(ro) / len(ro):.3f
 EOF2
 }
 
-# CGAL's SDF takes ~10 minutes on the 2 cores: REUSE_SDF=1 keeps an earlier $OUT/cgal_sdf.
-if [ -n "${REUSE_SDF:-}" ] && [ -d "$OUT/cgal_sdf" ]; then
-  echo "run_segmentation: reusing $OUT/cgal_sdf" >&2
-else
-  run_cgal_sdf
-fi
-run_reebshape_segment_all
-run_eval_seg
-[ -n "${NO_TIMING:-}" ] || run_timing
+# STEPS picks the steps (default all four); CGAL's SDF takes ~10 minutes on the 2 cores, and
+# REUSE_SDF=1 keeps an earlier $OUT/cgal_sdf.
+STEPS=${STEPS:-sdf reebshape eval timing}
+case " $STEPS " in *" sdf "*)
+  if [ -n "${REUSE_SDF:-}" ] && [ -d "$OUT/cgal_sdf" ]; then
+    echo "run_segmentation: reusing $OUT/cgal_sdf" >&2
+  else
+    run_cgal_sdf
+  fi ;;
+esac
+case " $STEPS " in *" reebshape "*) run_reebshape_segment_all ;; esac
+case " $STEPS " in *" eval "*) run_eval_seg ;; esac
+case " $STEPS " in *" timing "*) run_timing ;; esac

@@ -55,6 +55,7 @@
 #include <thread>
 #include <vector>
 
+#include "cgal_surface_mesh.hpp"
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/read_mesh.hpp"
 #include "reebshape/io/write_mesh.hpp"
@@ -126,26 +127,11 @@ std::string to_surface_mesh(const reebshape::Mesh& mesh, SurfaceMesh& sm) {
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
     if (!reebshape::is_proper(mesh.triangles[f]))
       return "face " + std::to_string(f) + " has a repeated vertex";
-  std::vector<VertexIndex> vmap(mesh.vertex_count(), SurfaceMesh::null_vertex());
-  for (const reebshape::Triangle& t : mesh.triangles)
-    for (const std::uint32_t v : t) vmap[v] = VertexIndex(0);  // referenced
-  sm.reserve(static_cast<SurfaceMesh::size_type>(mesh.vertex_count()),
-             static_cast<SurfaceMesh::size_type>(3 * mesh.face_count() / 2),
-             static_cast<SurfaceMesh::size_type>(mesh.face_count()));
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    if (vmap[v] == SurfaceMesh::null_vertex()) continue;
-    const reebshape::Vec3& p = mesh.positions[v];
+  for (const reebshape::Vec3& p : mesh.positions)
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      return "vertex " + std::to_string(v) + " has a non-finite coordinate";
-    vmap[v] = sm.add_vertex(Kernel::Point_3(p.x, p.y, p.z));
-  }
-  std::size_t refused = 0, first_refused = 0;
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-    const reebshape::Triangle& t = mesh.triangles[f];
-    if (sm.add_face(vmap[t[0]], vmap[t[1]], vmap[t[2]]) == SurfaceMesh::null_face()) {
-      if (refused++ == 0) first_refused = f;
-    }
-  }
+      return "a vertex has a non-finite coordinate";
+  std::size_t first_refused = 0;
+  const std::size_t refused = reebshape::bench::copy_to_surface_mesh(mesh, sm, &first_refused);
   if (refused > 0)
     return "CGAL's Surface_mesh refused " + std::to_string(refused) + " of " +
            std::to_string(mesh.face_count()) + " faces (first: face " + std::to_string(first_refused) +
