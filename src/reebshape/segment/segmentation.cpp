@@ -220,10 +220,12 @@ std::optional<JunctionCut> find_junction(const ReebGraph& graph, const EnhancedS
   if (n < 6 || params.junction_growth <= 1) return std::nullopt;
   const ReebNodeType low = graph.nodes[graph.arcs[a].lower].type;
   const ReebNodeType high = graph.nodes[graph.arcs[a].upper].type;
-  // Walk from the extremum end (the minimum first when both ends are extrema).
+  // Walk up from a minimum or a join, else down from a maximum.
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  if (low != ReebNodeType::minimum) {
+  // From a tip, or from a join (where limbs' fronts merged: the arc above may still be a limb).
+  const bool from_join = low == ReebNodeType::join;
+  if (low != ReebNodeType::minimum && !from_join) {
     if (high != ReebNodeType::maximum) return std::nullopt;
     std::reverse(order.begin(), order.end());
   }
