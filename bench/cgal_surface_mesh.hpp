@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "reebshape/mesh/mesh.hpp"
@@ -11,9 +12,11 @@ namespace reebshape::bench {
 
 /// Adds the referenced vertices and then the triangles in order (so face i is triangle i when
 /// none is refused). Returns how many faces CGAL refused (non-manifold, or inconsistently
-/// oriented); *first_refused names the first. Vertex coordinates are copied as they are.
+/// oriented); *first_refused names the first, *vertex_map gives each mesh vertex's CGAL vertex
+/// (null_vertex when no face uses it). Vertex coordinates are copied as they are.
 template <class SurfaceMesh>
-std::size_t copy_to_surface_mesh(const Mesh& mesh, SurfaceMesh& sm, std::size_t* first_refused = nullptr) {
+std::size_t copy_to_surface_mesh(const Mesh& mesh, SurfaceMesh& sm, std::size_t* first_refused = nullptr,
+                                 std::vector<typename SurfaceMesh::Vertex_index>* vertex_map = nullptr) {
   using Vertex = typename SurfaceMesh::Vertex_index;
   using Size = typename SurfaceMesh::size_type;
   std::vector<Vertex> vmap(mesh.vertex_count(), SurfaceMesh::null_vertex());
@@ -33,6 +36,7 @@ std::size_t copy_to_surface_mesh(const Mesh& mesh, SurfaceMesh& sm, std::size_t*
       if (refused++ == 0 && first_refused) *first_refused = f;
     }
   }
+  if (vertex_map) *vertex_map = std::move(vmap);
   return refused;
 }
 

@@ -131,7 +131,8 @@ std::string to_surface_mesh(const reebshape::Mesh& mesh, SurfaceMesh& sm) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       return "a vertex has a non-finite coordinate";
   std::size_t first_refused = 0;
-  const std::size_t refused = reebshape::bench::copy_to_surface_mesh(mesh, sm, &first_refused);
+  std::vector<VertexIndex> vmap;
+  const std::size_t refused = reebshape::bench::copy_to_surface_mesh(mesh, sm, &first_refused, &vmap);
   if (refused > 0)
     return "CGAL's Surface_mesh refused " + std::to_string(refused) + " of " +
            std::to_string(mesh.face_count()) + " faces (first: face " + std::to_string(first_refused) +
