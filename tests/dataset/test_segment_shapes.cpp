@@ -1,7 +1,7 @@
 // The segmentation over the 190 models of ../shared/data/research/shapes-dev.tar.xz that have the
 // Princeton benchmark's human segmentations, with the defaults of `reebshape segment`: it never
 // fails, every level is a nested partition of the faces, and against the people its Rand Index
-// error stays where it was measured (docs/benchmarks.md: 0.209 over the classes; people 0.109,
+// error stays where it was measured (docs/benchmarks.md: 0.208 over the classes; people 0.109,
 // reproduced here too). Skips when the data set is absent, and under AddressSanitizer.
 #include <gtest/gtest.h>
 
@@ -110,7 +110,7 @@ TEST(ShapesDevSegment, DefaultsAgainstThePeople) {
     return sum / static_cast<double>(per_class.size());
   };
   const double mine = mean_of_classes(ours), theirs = mean_of_classes(people);
-  // People: the paper's ~0.10 (0.109 on these 190 models). Ours: 0.209 measured; a regression guard.
+  // People: the paper's ~0.10 (0.109 on these 190 models). Ours: 0.208 measured; a regression guard.
   EXPECT_NEAR(theirs, 0.109, 0.005);
   EXPECT_LT(mine, 0.22);
   // The articulated classes where the method works: within 0.06 of the people.
