@@ -373,6 +373,7 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
 
     struct Result {
       std::string error;
+      bool bad_input = false;
       std::size_t faces = 0, segments = 0;
       double seconds = 0;
     };
@@ -399,6 +400,9 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
           r.faces = labels.size();
           r.segments = segment_count(labels);
           r.seconds = run.total_seconds;
+        } catch (const InputError& e) {
+          r.error = e.what();
+          r.bad_input = true;
         } catch (const std::exception& e) {
           r.error = e.what();
         }
@@ -415,6 +419,7 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
       const Result& r = results[i];
       if (!r.error.empty()) {
         ++failed;
+        bad_input += r.bad_input;
         fmt::print(stderr, "reebshape: {}\n", r.error);
         per_mesh.push_back({{"file", files[i].string()}, {"error", r.error}});
         continue;
@@ -427,7 +432,6 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
                           {"segments", r.segments},
                           {"seconds", r.seconds}});
     }
-    (void)bad_input;
     const std::size_t ok = files.size() - failed;
     const json summary = {{"format", "reebshape.segment-all/1"},
                           {"meshes", files.size()},
@@ -452,7 +456,8 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
       fmt::print("segment-all: {} meshes, {} failed; {:.1f} segments and {:.3f} s per mesh ({:.0f} faces)\n",
                  files.size(), failed, ok ? static_cast<double>(segments) / ok : 0.0, ok ? seconds / ok : 0.0,
                  ok ? static_cast<double>(faces) / ok : 0.0);
-    return failed ? 2 : 0;
+    // Bad input (exit 2) only when every failure was the input's; any other error wins (1).
+    return failed == 0 ? 0 : (bad_input == failed ? 2 : 1);
   };
 }
 

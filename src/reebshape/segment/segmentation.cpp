@@ -502,7 +502,6 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     }
 
   // Per face, the region at each level as an id of its own kind, then compacted.
-  const u32 kComponentBase = 0;
   std::vector<std::vector<u32>> level_region(4, std::vector<u32>(nf));
   for (std::size_t f = 0; f < nf; ++f) {
     const u32 r = region_of[raw.face_piece[f]];
@@ -511,7 +510,7 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     level_region[3][f] = r;
     level_region[2][f] = p;
     level_region[1][f] = part_core[p] ? core_of_component[c] : limb_of[p];
-    level_region[0][f] = kComponentBase + c;
+    level_region[0][f] = c;
   }
   std::vector<std::vector<u32>> label_region(4);
   std::vector<std::vector<i32>> labels(4);
