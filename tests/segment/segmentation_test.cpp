@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "reebshape/fields/feature_points.hpp"
@@ -183,6 +184,34 @@ TEST(Segmentation, SegmentsAskedForAndComponents) {
     const std::int32_t k = r.segmentation.requested_label[t];
     if (in[k] < 0) in[k] = components[t];
     EXPECT_EQ(in[k], components[t]);
+  }
+}
+
+// Shapes of known parts (PartShape), at grid cell 0.025: the finest level against the true parts.
+// The octopus gets its nine parts (junction cuts a little off the creases: 1 - RI 0.043 measured),
+// the cup its body and handle (0.051), the chair its legs, but its back's cut falls away from the
+// crease where it meets the seat (0.295; they meet without a narrowing). The bounds are what was
+// measured plus a margin: a regression guard.
+TEST(Segmentation, PartShapesAgainstTheirTrueParts) {
+  struct Case {
+    const char* name;
+    PartShape shape;
+    double max_error;
+    std::size_t min_segments, max_segments;
+  };
+  for (const Case& c : {Case{"octopus", octopus_shape(), 0.06, 9, 9},
+                        Case{"chair", chair_shape(), 0.33, 5, 7}, Case{"cup", cup_shape(), 0.08, 2, 4}}) {
+    const Mesh mesh = make_part_shape(c.shape, 0.025);
+    const SegmentedShape r = segment(mesh, feature_field(mesh), 0.02);
+    expect_valid_hierarchy(mesh, r.segmentation);
+    const auto& finest = r.segmentation.levels[3].face_label;
+    const SegmentationScores scores =
+        score_segmentation(mesh, r.topology, finest, part_labels(c.shape, mesh), {});
+    EXPECT_LT(scores.rand_index_error, c.max_error) << c.name;
+    EXPECT_GE(count(finest), c.min_segments) << c.name;
+    EXPECT_LE(count(finest), c.max_segments) << c.name;
+    std::printf("[PartShapes] %s: %zu faces, %zu segments, 1 - RI %.4f\n", c.name, mesh.face_count(),
+                count(finest), scores.rand_index_error);
   }
 }
 

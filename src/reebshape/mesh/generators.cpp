@@ -545,4 +545,104 @@ std::vector<Vec3> capsule_hand_necks() {
   return necks;
 }
 
+namespace {
+
+// Exact signed distances of the primitives (Quilez's formulas).
+double box_sdf(Vec3 p, Vec3 centre, Vec3 half, double round) {
+  const Vec3 q{std::abs(p.x - centre.x) - half.x + round, std::abs(p.y - centre.y) - half.y + round,
+               std::abs(p.z - centre.z) - half.z + round};
+  const Vec3 out{std::max(q.x, 0.0), std::max(q.y, 0.0), std::max(q.z, 0.0)};
+  return norm(out) + std::min(std::max(q.x, std::max(q.y, q.z)), 0.0) - round;
+}
+
+// A vertical cylinder of radius r over z in [z0, z1].
+double cylinder_sdf(Vec3 p, double cx, double cy, double r, double z0, double z1) {
+  const double dr = std::hypot(p.x - cx, p.y - cy) - r;
+  const double dz = std::max(z0 - p.z, p.z - z1);
+  return std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+}
+
+double capsule_sdf(Vec3 p, Vec3 a, Vec3 b, double r) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+  return norm(p - (a + t * ab)) - r;
+}
+
+}  // namespace
+
+PartShape chair_shape() {
+  PartShape s;
+  s.parts.push_back([](Vec3 p) { return box_sdf(p, {0, 0, 0.5}, {0.25, 0.25, 0.035}, 0.01); });
+  s.names.push_back("seat");
+  s.parts.push_back([](Vec3 p) { return box_sdf(p, {0, 0.225, 0.775}, {0.25, 0.025, 0.24}, 0.01); });
+  s.names.push_back("back");
+  for (const double x : {-0.2, 0.2})
+    for (const double y : {-0.2, 0.2}) {
+      s.parts.push_back([x, y](Vec3 p) { return cylinder_sdf(p, x, y, 0.035, 0, 0.5); });
+      s.names.push_back("leg");
+    }
+  s.lo = {-0.3, -0.3, -0.05};
+  s.hi = {0.3, 0.3, 1.05};
+  return s;
+}
+
+PartShape cup_shape() {
+  PartShape s;
+  s.parts.push_back([](Vec3 p) {
+    return std::max(cylinder_sdf(p, 0, 0, 0.4, 0, 0.8), -cylinder_sdf(p, 0, 0, 0.35, 0.05, 1.0));
+  });
+  s.names.push_back("body");
+  s.parts.push_back([](Vec3 p) {
+    // A torus in the xz plane around (0.4, 0, 0.4), radii 0.25 and 0.05, outside the body only.
+    const double ring = std::hypot(p.x - 0.4, p.z - 0.4) - 0.25;
+    return std::max(std::hypot(ring, p.y) - 0.05, 0.38 - p.x);
+  });
+  s.names.push_back("handle");
+  s.lo = {-0.45, -0.45, -0.05};
+  s.hi = {0.75, 0.45, 0.85};
+  return s;
+}
+
+PartShape octopus_shape() {
+  PartShape s;
+  s.parts.push_back([](Vec3 p) {
+    // An ellipsoid (radii 0.35, 0.35, 0.4) around (0, 0, 0.35); not exact, but its zero set is.
+    const Vec3 q{p.x / 0.35, p.y / 0.35, (p.z - 0.35) / 0.4};
+    return (norm(q) - 1) * 0.35;
+  });
+  s.names.push_back("head");
+  for (int k = 0; k < 8; ++k) {
+    const double a = 2 * std::numbers::pi * k / 8;
+    const Vec3 from{0.2 * std::cos(a), 0.2 * std::sin(a), 0.15},
+        to{0.95 * std::cos(a), 0.95 * std::sin(a), -0.2};
+    s.parts.push_back([from, to](Vec3 p) { return capsule_sdf(p, from, to, 0.06); });
+    s.names.push_back("tentacle");
+  }
+  s.lo = {-1.05, -1.05, -0.3};
+  s.hi = {1.05, 1.05, 0.8};
+  return s;
+}
+
+Mesh make_part_shape(const PartShape& shape, double cell) {
+  require(std::isfinite(cell) && cell > 0 && cell <= 0.1, "part shape needs 0 < cell <= 0.1");
+  const auto sdf = [&](Vec3 p) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& part : shape.parts) d = std::min(d, part(p));
+    return d;
+  };
+  return make_implicit_surface(sdf, shape.lo, shape.hi, cell);
+}
+
+std::vector<std::int32_t> part_labels(const PartShape& shape, const Mesh& mesh) {
+  std::vector<std::int32_t> labels(mesh.face_count(), 0);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < shape.parts.size(); ++i)
+      if (const double d = shape.parts[i](c); d < best) best = d, labels[f] = static_cast<std::int32_t>(i);
+  }
+  return labels;
+}
+
 }  // namespace reebshape

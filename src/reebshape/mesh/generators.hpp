@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "reebshape/mesh/mesh.hpp"
@@ -95,5 +96,24 @@ Mesh make_capsule_hand(double cell);
 /// index, middle, ring, little) its two joints, base first, so necks[2d + 1] - necks[2d] points
 /// along digit d toward its tip.
 std::vector<Vec3> capsule_hand_necks();
+
+/// A shape of named parts, each a signed distance (negative inside), for segmentation tests with a
+/// known answer: the surface is the zero set of the plain union (min), so parts meet at creases,
+/// and each face's true part is the one whose distance is smallest at its centroid.
+struct PartShape {
+  std::vector<std::function<double(Vec3)>> parts;
+  std::vector<std::string> names;
+  Vec3 lo, hi;  ///< a box holding the shape
+};
+/// A chair: seat, back and four cylindrical legs (6 parts), about 0.5 x 0.5 x 1.
+PartShape chair_shape();
+/// A cup: an open cylinder with a bottom and a half-torus handle (2 parts; genus 1), about 1.1 x 0.8 x 0.8.
+PartShape cup_shape();
+/// An "octopus": an ellipsoid head and eight capsule tentacles (9 parts), about 2 x 2 x 0.8.
+PartShape octopus_shape();
+/// make_implicit_surface of the union at grid spacing `cell` (in 0..0.1).
+Mesh make_part_shape(const PartShape& shape, double cell);
+/// Per face, the index of its true part (see PartShape).
+std::vector<std::int32_t> part_labels(const PartShape& shape, const Mesh& mesh);
 
 }  // namespace reebshape
