@@ -59,9 +59,10 @@ Mesh generate(const GenerateOptions& o) {
     if (faces < 2000 || faces > 2e7) throw InputError("hand: --faces must be in 2000..20000000");
     return make_capsule_hand(0.035 * std::sqrt(46000.0 / faces));
   }
-  // Shapes of known parts for segmentation (PartShape): a chair, a cup, an octopus.
-  for (const auto& [name, shape] : {std::pair{"chair", chair_shape()}, std::pair{"cup", cup_shape()},
-                                    std::pair{"octopus", octopus_shape()}})
+  // Shapes of known parts for segmentation (PartShape): a chair, a cup, an octopus, a bracket.
+  for (const auto& [name, shape] :
+       {std::pair{"chair", chair_shape()}, std::pair{"cup", cup_shape()},
+        std::pair{"octopus", octopus_shape()}, std::pair{"bracket", bracket_shape()}})
     if (o.kind == name)
       return make_part_shape(shape, std::min(0.1, 0.4 / r));  // cell 0.025 at the default 16
   throw InputError("unknown surface kind '" + o.kind + "'");
@@ -74,7 +75,7 @@ Runner add_generate_command(CLI::App& app, const Context&) {
   app.add_option(
          "KIND", o->kind,
          "sphere, torus, genus, cylinder, disk, mobius, bowtie, nonmanifold-edge, components, capsule, "
-         "necked-capsule, hand, chair, cup, octopus")
+         "necked-capsule, hand, chair, cup, octopus, bracket")
       ->required();
   app.add_option("-o,--output", o->output, "output mesh (.off .obj .ply)")->required();
   app.add_option("--resolution", o->resolution, "resolution (faces grow with its square)");

@@ -46,6 +46,21 @@ struct SegmentInputOptions {
   int level = kFinestLevel;
 };
 
+json params_json(const SegmentationParams& p) {
+  return {{"merge_area", p.min_area},
+          {"flat_cut", p.flat_cut},
+          {"flat_cut_whole_border", p.flat_cut_whole_border},
+          {"junction_growth", p.junction_growth},
+          {"junction_window", p.junction_window},
+          {"creases", p.crease_cuts},
+          {"crease_radius", p.creases.radius},
+          {"crease_threshold", p.creases.threshold},
+          {"crease_area", p.creases.min_area},
+          {"crease_convexity", p.creases.min_convexity},
+          {"merge_caps", p.merge_collision_caps},
+          {"segments", p.segments}};
+}
+
 void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
   o.input.persistence = 0.02;  // as `skeleton`: see docs/skeleton.md
   add_graph_options(app, o.input);
@@ -70,6 +85,26 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
                  "the distance, in contour radii along the skeleton, of --junction-growth")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--creases", o.params.crease_cuts,
+                 "also cut along concave creases (the minima rule; a watershed on concavity)")
+      ->capture_default_str();
+  app.add_option("--crease-radius", o.params.creases.radius,
+                 "creases: ball radius for the concavity, fraction of sqrt(component area / 4 pi)")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-4, 1.0));
+  app.add_option("--crease-threshold", o.params.creases.threshold,
+                 "creases: a face is in a crease band above this concavity (1/2: a right-angled edge)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option(
+         "--crease-area", o.params.creases.min_area,
+         "creases: patches between bands below this fraction of their component's area do not seed a part")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option(
+         "--crease-convexity", o.params.creases.min_convexity,
+         "creases: ... and only when they bulge: integrated mean curvature / boundary length at least this")
+      ->capture_default_str();
   app.add_flag("--merge-caps", o.params.merge_collision_caps,
                "merge the pieces around maxima of f that hold no feature point into a neighbour");
   app.add_option("--level", o.level,
@@ -162,14 +197,7 @@ json hierarchy_json(const SegmentRun& run, const SegmentInputOptions& o) {
               {"mesh", {{"file", o.input.mesh}, {"faces", run.computed.mesh().face_count()}}},
               {"field", run.computed.field_json},
               {"skeleton", o.skeleton.json()},
-              {"parameters",
-               {{"merge_area", o.params.min_area},
-                {"flat_cut", o.params.flat_cut},
-                {"flat_cut_whole_border", o.params.flat_cut_whole_border},
-                {"junction_growth", o.params.junction_growth},
-                {"junction_window", o.params.junction_window},
-                {"merge_caps", o.params.merge_collision_caps},
-                {"segments", o.params.segments}}},
+              {"parameters", params_json(o.params)},
               {"raw_pieces", s.raw_pieces},
               {"merged", {{"small", s.merged_small}, {"caps", s.merged_caps}, {"flat", s.merged_flat}}},
               {"constrictions", run.skeleton.constrictions.size()},
@@ -311,9 +339,10 @@ Runner add_segment_command(CLI::App& app, const Context& ctx) {
 
     if (!ctx.quiet) {
       const Segmentation& s = run.segmentation;
-      fmt::print("{}: {} raw pieces ({}, {}), segments per level:", o->input.mesh, s.raw_pieces,
+      fmt::print("{}: {} raw pieces ({}, {}, {}), segments per level:", o->input.mesh, s.raw_pieces,
                  plural(run.skeleton.constrictions.size(), "constriction", "constrictions"),
-                 plural(s.junctions.size(), "junction cut", "junction cuts"));
+                 plural(s.junctions.size(), "junction cut", "junction cuts"),
+                 plural(s.crease_patches, "crease patch", "crease patches"));
       for (std::size_t l = 0; l < s.levels.size(); ++l) fmt::print(" {}", s.levels[l].segments.size());
       fmt::print(
           "; written: {} segments{}\n", segment_count(labels),
@@ -438,15 +467,8 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
                           {"failed", failed},
                           {"level", o->level},
                           {"skeleton", o->skeleton.json()},
-                          {"parameters",
-                           {{"merge_area", o->params.min_area},
-                            {"flat_cut", o->params.flat_cut},
-                            {"flat_cut_whole_border", o->params.flat_cut_whole_border},
-                            {"junction_growth", o->params.junction_growth},
-                            {"junction_window", o->params.junction_window},
-                            {"merge_caps", o->params.merge_collision_caps},
-                            {"segments", o->params.segments},
-                            {"segments_csv", o->segments_csv}}},
+                          {"parameters", params_json(o->params)},
+                          {"segments_csv", o->segments_csv},
                           {"mean_seconds", ok ? seconds / ok : 0.0},
                           {"mean_faces", ok ? static_cast<double>(faces) / ok : 0.0},
                           {"mean_segments", ok ? static_cast<double>(segments) / ok : 0.0},

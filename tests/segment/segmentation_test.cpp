@@ -199,8 +199,9 @@ TEST(Segmentation, PartShapesAgainstTheirTrueParts) {
     double max_error;
     std::size_t min_segments, max_segments;
   };
-  for (const Case& c : {Case{"octopus", octopus_shape(), 0.06, 9, 9},
-                        Case{"chair", chair_shape(), 0.33, 5, 7}, Case{"cup", cup_shape(), 0.08, 2, 4}}) {
+  for (const Case& c :
+       {Case{"octopus", octopus_shape(), 0.06, 9, 9}, Case{"chair", chair_shape(), 0.33, 5, 7},
+        Case{"cup", cup_shape(), 0.08, 2, 4}, Case{"bracket", bracket_shape(), 0.05, 3, 3}}) {
     const Mesh mesh = make_part_shape(c.shape, 0.025);
     const SegmentedShape r = segment(mesh, feature_field(mesh), 0.02);
     expect_valid_hierarchy(mesh, r.segmentation);

@@ -586,6 +586,19 @@ PartShape chair_shape() {
   return s;
 }
 
+PartShape bracket_shape() {
+  PartShape s;
+  s.parts.push_back([](Vec3 p) { return box_sdf(p, {0, 0, 0.15}, {0.5, 0.35, 0.15}, 0.01); });
+  s.names.push_back("base");
+  s.parts.push_back([](Vec3 p) { return box_sdf(p, {-0.2, 0, 0.45}, {0.2, 0.25, 0.16}, 0.01); });
+  s.names.push_back("block");
+  s.parts.push_back([](Vec3 p) { return cylinder_sdf(p, 0.27, 0, 0.13, 0.25, 0.55); });
+  s.names.push_back("boss");
+  s.lo = {-0.55, -0.4, -0.05};
+  s.hi = {0.55, 0.4, 0.65};
+  return s;
+}
+
 PartShape cup_shape() {
   PartShape s;
   s.parts.push_back([](Vec3 p) {

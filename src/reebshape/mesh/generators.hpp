@@ -107,6 +107,9 @@ struct PartShape {
 };
 /// A chair: seat, back and four cylindrical legs (6 parts), about 0.5 x 0.5 x 1.
 PartShape chair_shape();
+/// A machined bracket: a base plate, a block and a cylindrical boss on it (3 parts meeting at concave
+/// right-angled creases, no narrowing), about 1 x 0.7 x 0.6.
+PartShape bracket_shape();
 /// A cup: an open cylinder with a bottom and a half-torus handle (2 parts; genus 1), about 1.1 x 0.8 x 0.8.
 PartShape cup_shape();
 /// An "octopus": an ellipsoid head and eight capsule tentacles (9 parts), about 2 x 2 x 0.8.

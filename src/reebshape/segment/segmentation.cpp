@@ -28,7 +28,8 @@ struct Border {
   double length = 0;
   double constriction = 0;
   double junction = 0;
-  bool strong() const { return constriction + junction > 0.5 * length; }
+  double crease = 0;
+  bool strong() const { return constriction + junction + crease > 0.5 * length; }
 };
 
 /// What the merging rules need to know of a region (a union of raw pieces).
@@ -69,7 +70,7 @@ class RegionGraph {
   }
   double strong_border(u32 r) const {
     double c = 0;
-    for (const auto& [n, b] : regions_[r].borders) c += b.constriction + b.junction;
+    for (const auto& [n, b] : regions_[r].borders) c += b.constriction + b.junction + b.crease;
     return c;
   }
   /// Merges region `from` into region `into` (both alive, distinct).
@@ -87,6 +88,7 @@ class RegionGraph {
       mine.length += border.length;
       mine.constriction += border.constriction;
       mine.junction += border.junction;
+      mine.crease += border.crease;
       other.borders[into] = mine;
     }
     b.borders.erase(from);
@@ -301,7 +303,28 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     arc_level_is_constriction[a].insert(arc_level_is_constriction[a].begin() + at, false);
     out.junctions.push_back(*cut);
   }
-  const RawPieces raw = cut_raw_pieces(mesh, topology, field, graph, simplified, arc_levels);
+  RawPieces raw = cut_raw_pieces(mesh, topology, field, graph, simplified, arc_levels);
+  // Crease patches split the raw pieces: a piece per (raw piece, patch) met.
+  std::vector<u32> face_patch;
+  if (params.crease_cuts) {
+    CreasePatches creases = crease_patches(mesh, topology, params.creases);
+    out.crease_patches = creases.patch_count;
+    face_patch = std::move(creases.face_patch);
+    std::map<std::pair<i32, u32>, i32> split;
+    const std::size_t before = raw.piece_arc.size();
+    std::vector<bool> piece_used(before, false);
+    for (std::size_t f = 0; f < nf; ++f) {
+      const i32 p = raw.face_piece[f];
+      const auto [it, inserted] = split.try_emplace({p, face_patch[f]}, p);
+      if (inserted && piece_used[p]) {
+        it->second = static_cast<i32>(raw.piece_arc.size());
+        raw.piece_arc.push_back(raw.piece_arc[p]);
+        raw.piece_band.push_back(raw.piece_band[p]);
+      }
+      piece_used[p] = true;
+      raw.face_piece[f] = it->second;
+    }
+  }
   out.raw_label = raw.face_piece;
   const std::size_t np = raw.piece_arc.size();
   out.raw_pieces = np;
@@ -335,16 +358,23 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
         const u32 a = static_cast<u32>(raw.face_piece[faces[i]]);
         const u32 b = static_cast<u32>(raw.face_piece[faces[j]]);
         if (a == b) continue;
-        // Pieces of one arc meet at one of its cut levels: a constriction or a junction cut.
-        const bool same_arc = raw.piece_arc[a] == raw.piece_arc[b];
+        const bool crease = !face_patch.empty() && face_patch[faces[i]] != face_patch[faces[j]];
+        // Pieces of one arc in different bands meet at one of its cut levels: a constriction or a
+        // junction cut. Pieces of one band meet only where a crease split them.
+        const bool across_level =
+            raw.piece_arc[a] == raw.piece_arc[b] && raw.piece_band[a] != raw.piece_band[b];
         const bool constriction =
-            same_arc &&
+            across_level &&
             arc_level_is_constriction[raw.piece_arc[a]][std::min(raw.piece_band[a], raw.piece_band[b])];
-        for (const auto [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+        for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
           Border& border = regions[x].borders[y];
           border.length += length;
-          if (constriction) border.constriction += length;
-          if (same_arc && !constriction) border.junction += length;
+          if (constriction)
+            border.constriction += length;
+          else if (across_level)
+            border.junction += length;
+          else if (crease)
+            border.crease += length;
         }
       }
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "reebshape/segment/creases.hpp"
 #include "reebshape/skeleton/skeleton.hpp"
 
 namespace reebshape {
@@ -34,6 +35,10 @@ struct SegmentationParams {
   /// top, a finger the palm): the arc is cut there. 0: no junction cuts.
   double junction_growth = 1.5;
   double junction_window = 2.0;
+  /// Also cut along concave creases (creases.hpp): the raw pieces are split by the crease
+  /// patches, and crease borders are strong (kept by the merging rules, like constrictions).
+  bool crease_cuts = true;
+  CreaseParams creases;
   /// 0: the method chooses (the finest level); K > 0: the finest level merged down to K segments
   /// per mesh (smallest segment into its longest-boundary neighbour first).
   int segments = 0;
@@ -87,6 +92,7 @@ struct Segmentation {
   /// The level `SegmentationParams::segments` asked for (K segments), when it was given.
   std::vector<std::int32_t> requested_label;
   std::vector<JunctionCut> junctions;  ///< the junction cuts made
+  std::size_t crease_patches = 0;      ///< patches the concave creases cut the surface into
   std::vector<std::string> notes;      ///< e.g. "no constriction and no Reeb node cut: one segment"
 };
 

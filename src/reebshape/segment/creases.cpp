@@ -1,0 +1,247 @@
+#include "reebshape/segment/creases.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <queue>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "reebshape/common/error.hpp"
+#include "reebshape/mesh/analysis.hpp"
+#include "reebshape/mesh/vec3.hpp"
+
+namespace reebshape {
+namespace {
+
+using u32 = std::uint32_t;
+
+Vec3 corner(const Mesh& mesh, std::size_t f, int k) {
+  return mesh.positions[mesh.triangles[f][k]];
+}
+
+Vec3 unit_normal(const Mesh& mesh, std::size_t f) {
+  const Vec3 n = cross(corner(mesh, f, 1) - corner(mesh, f, 0), corner(mesh, f, 2) - corner(mesh, f, 0));
+  const double l = norm(n);
+  return l > 0 && std::isfinite(l) ? n / l : Vec3{0, 0, 0};
+}
+
+/// Length of the segment [p, q] inside the ball (c, r).
+double chord(const Vec3& p, const Vec3& q, const Vec3& c, double r) {
+  const Vec3 d = q - p, m = p - c;
+  const double a = dot(d, d);
+  if (!(a > 0)) return 0;
+  const double b = 2 * dot(d, m), k = dot(m, m) - r * r;
+  const double disc = b * b - 4 * a * k;
+  if (!(disc > 0)) return 0;
+  const double s = std::sqrt(disc);
+  const double t0 = std::clamp((-b - s) / (2 * a), 0.0, 1.0), t1 = std::clamp((-b + s) / (2 * a), 0.0, 1.0);
+  return std::max(0.0, t1 - t0) * std::sqrt(a);
+}
+
+/// +1 when the component's faces are wound outward (or it is open: its winding is trusted), -1
+/// when a closed component encloses a negative volume.
+std::vector<double> outward_sign(const Mesh& mesh, const Topology& topology) {
+  std::vector<double> volume(topology.component_count, 0);
+  std::vector<bool> closed(topology.component_count, true);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    volume[topology.face_component[f]] +=
+        dot(corner(mesh, f, 0), cross(corner(mesh, f, 1), corner(mesh, f, 2)));
+  for (const u32 e : topology.boundary_edges)
+    closed[topology.face_component[topology.edge_faces.row(e)[0]]] = false;
+  std::vector<double> sign(topology.component_count, 1);
+  for (std::size_t c = 0; c < sign.size(); ++c)
+    if (closed[c] && volume[c] < 0) sign[c] = -1;
+  return sign;
+}
+
+}  // namespace
+
+std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, const CreaseParams& params,
+                                   std::vector<double>* edge_angle) {
+  const std::size_t nf = mesh.face_count(), ne = topology.edges.size();
+  if (topology.face_count != nf) throw Error("face_concavity: the topology is not this mesh's");
+  if (!(params.radius > 0)) throw Error("face_concavity: the radius must be positive");
+  const std::vector<double> sign = outward_sign(mesh, topology);
+
+  // Signed dihedral angle per edge: positive where the surface folds inward (concave).
+  std::vector<double> theta(ne, 0);
+  tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t e) {
+    const auto faces = topology.edge_faces.row(e);
+    if (faces.size() != 2) return;
+    const u32 f = faces[0], g = faces[1];
+    const u32 a = topology.edges[e][0], b = topology.edges[e][1];
+    // Consistent winding: the edge runs a->b in one face and b->a in the other.
+    const auto runs = [&](u32 face, u32 from, u32 to) {
+      for (int k = 0; k < 3; ++k)
+        if (mesh.triangles[face][k] == from && mesh.triangles[face][(k + 1) % 3] == to) return true;
+      return false;
+    };
+    const bool f_ab = runs(f, a, b), g_ab = runs(g, a, b);
+    if (f_ab == g_ab || !(f_ab || runs(f, b, a)) || !(g_ab || runs(g, b, a))) return;
+    const Vec3 nf_ = unit_normal(mesh, f), ng = unit_normal(mesh, g);
+    if (dot(nf_, nf_) == 0 || dot(ng, ng) == 0) return;
+    u32 d = mesh.triangles[g][0];
+    for (int k = 0; k < 3; ++k)
+      if (mesh.triangles[g][k] != a && mesh.triangles[g][k] != b) d = mesh.triangles[g][k];
+    const double angle = std::atan2(norm(cross(nf_, ng)), dot(nf_, ng));
+    const double side = dot(mesh.positions[d] - mesh.positions[a], nf_);
+    theta[e] = (side > 0 ? angle : -angle) * sign[topology.face_component[f]];
+  });
+
+  std::vector<double> radius(topology.component_count, 0);
+  {
+    std::vector<double> area(topology.component_count, 0);
+    for (std::size_t f = 0; f < nf; ++f) area[topology.face_component[f]] += triangle_area(mesh, f);
+    for (std::size_t c = 0; c < area.size(); ++c)
+      radius[c] = params.radius * std::sqrt(area[c] / (4 * std::numbers::pi));
+  }
+
+  // Per face, a walk over the faces whose edges reach into the ball (the surface piece around
+  // the face, not faces of another part that the ball happens to hold). Stamps avoid clearing.
+  struct Scratch {
+    std::vector<u32> face_stamp, edge_stamp, stack;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch([&] {
+    return Scratch{std::vector<u32>(nf, kInvalid), std::vector<u32>(ne, kInvalid), {}};
+  });
+  std::vector<double> out(nf, 0);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, nf, 256), [&](const tbb::blocked_range<std::size_t>& range) {
+        Scratch& s = scratch.local();
+        for (std::size_t f = range.begin(); f != range.end(); ++f) {
+          const double r = radius[topology.face_component[f]];
+          if (!(r > 0)) continue;
+          const Vec3 c = (corner(mesh, f, 0) + corner(mesh, f, 1) + corner(mesh, f, 2)) / 3.0;
+          const u32 stamp = static_cast<u32>(f);
+          double sum = 0;
+          s.stack.assign(1, stamp);
+          s.face_stamp[f] = stamp;
+          while (!s.stack.empty()) {
+            const u32 x = s.stack.back();
+            s.stack.pop_back();
+            for (const u32 e : topology.face_edges[x]) {
+              if (e == kInvalid || s.edge_stamp[e] == stamp) continue;
+              s.edge_stamp[e] = stamp;
+              const double l =
+                  chord(mesh.positions[topology.edges[e][0]], mesh.positions[topology.edges[e][1]], c, r);
+              if (!(l > 0)) continue;
+              sum += theta[e] * l;
+              for (const u32 y : topology.edge_faces.row(e))
+                if (s.face_stamp[y] != stamp) {
+                  s.face_stamp[y] = stamp;
+                  s.stack.push_back(y);
+                }
+            }
+          }
+          out[f] = 0.5 * sum / (std::numbers::pi * r);
+        }
+      });
+  if (edge_angle) *edge_angle = std::move(theta);
+  return out;
+}
+
+CreasePatches crease_patches(const Mesh& mesh, const Topology& topology, const CreaseParams& params) {
+  const std::size_t nf = mesh.face_count();
+  CreasePatches out;
+  std::vector<double> theta;
+  out.concavity = face_concavity(mesh, topology, params, &theta);
+  const std::vector<double>& conc = out.concavity;
+
+  // Patches of faces outside the bands, through shared edges.
+  std::vector<u32> patch(nf, kInvalid);
+  std::vector<double> patch_area;
+  std::vector<u32> stack;
+  for (std::size_t f0 = 0; f0 < nf; ++f0) {
+    if (patch[f0] != kInvalid || conc[f0] > params.threshold) continue;
+    const u32 id = static_cast<u32>(patch_area.size());
+    patch_area.push_back(0);
+    patch[f0] = id;
+    stack.assign(1, static_cast<u32>(f0));
+    while (!stack.empty()) {
+      const u32 x = stack.back();
+      stack.pop_back();
+      patch_area[id] += triangle_area(mesh, x);
+      for (const u32 e : topology.face_edges[x]) {
+        if (e == kInvalid) continue;
+        for (const u32 y : topology.edge_faces.row(e))
+          if (patch[y] == kInvalid && conc[y] <= params.threshold) {
+            patch[y] = id;
+            stack.push_back(y);
+          }
+      }
+    }
+  }
+  std::vector<double> component_area(topology.component_count, 0);
+  for (std::size_t f = 0; f < nf; ++f) component_area[topology.face_component[f]] += triangle_area(mesh, f);
+  std::vector<u32> patch_component(patch_area.size(), 0);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (patch[f] != kInvalid) patch_component[patch[f]] = topology.face_component[f];
+  // Integrated mean curvature of each patch from its inner edges, and its boundary's length.
+  std::vector<double> patch_curvature(patch_area.size(), 0), patch_boundary(patch_area.size(), 0);
+  for (std::size_t e = 0; e < topology.edges.size(); ++e) {
+    const auto faces = topology.edge_faces.row(e);
+    const double length = norm(mesh.positions[topology.edges[e][0]] - mesh.positions[topology.edges[e][1]]);
+    const bool inner = faces.size() == 2 && patch[faces[0]] == patch[faces[1]] && patch[faces[0]] != kInvalid;
+    if (inner) {
+      patch_curvature[patch[faces[0]]] -= 0.5 * theta[e] * length;
+      continue;
+    }
+    for (const u32 f : faces)
+      if (patch[f] != kInvalid) patch_boundary[patch[f]] += length;
+  }
+  std::vector<bool> seed(patch_area.size());
+  std::vector<std::size_t> seeds(topology.component_count, 0);
+  for (std::size_t p = 0; p < patch_area.size(); ++p) {
+    seed[p] = patch_area[p] >= params.min_area * component_area[patch_component[p]] &&
+              patch_curvature[p] >= params.min_convexity * patch_boundary[p];
+    if (seed[p]) ++seeds[patch_component[p]];
+  }
+
+  // Components with two seeds or more are flooded from their seeds in increasing concavity
+  // (ties by face id: deterministic); the others stay whole.
+  std::vector<u32> label(nf, kInvalid);
+  using Item = std::pair<double, u32>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  const auto push_neighbours = [&](u32 x) {
+    for (const u32 e : topology.face_edges[x]) {
+      if (e == kInvalid) continue;
+      for (const u32 y : topology.edge_faces.row(e))
+        if (label[y] == kInvalid) heap.push({conc[y], y});
+    }
+  };
+  for (std::size_t f = 0; f < nf; ++f)
+    if (patch[f] != kInvalid && seed[patch[f]] && seeds[topology.face_component[f]] >= 2) label[f] = patch[f];
+  for (std::size_t f = 0; f < nf; ++f)
+    if (label[f] != kInvalid) push_neighbours(static_cast<u32>(f));
+  while (!heap.empty()) {
+    const u32 x = heap.top().second;
+    heap.pop();
+    if (label[x] != kInvalid) continue;
+    // The labelled neighbour of lowest concavity claims it (the one whose flood reached it).
+    double best = std::numeric_limits<double>::infinity();
+    for (const u32 e : topology.face_edges[x]) {
+      if (e == kInvalid) continue;
+      for (const u32 y : topology.edge_faces.row(e))
+        if (label[y] != kInvalid && conc[y] < best) best = conc[y], label[x] = label[y];
+    }
+    push_neighbours(x);
+  }
+  // What no flood reached (components left whole; pieces joined to the rest by a vertex only):
+  // one label per component, apart from the flooded labels.
+  const u32 flooded = static_cast<u32>(patch_area.size());
+  for (std::size_t f = 0; f < nf; ++f)
+    if (label[f] == kInvalid) label[f] = flooded + topology.face_component[f];
+  // Compact in face order.
+  std::vector<u32> compact(flooded + topology.component_count, kInvalid);
+  out.face_patch.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (compact[label[f]] == kInvalid) compact[label[f]] = static_cast<u32>(out.patch_count++);
+    out.face_patch[f] = compact[label[f]];
+  }
+  return out;
+}
+
+}  // namespace reebshape

@@ -1,0 +1,60 @@
+// Concave creases: where people cut shapes that have no limbs (a mechanical part's boss off its
+// base, a vase's handle, a fish's fin). The minima rule of Hoffman and Richards ("Parts of
+// recognition", Cognition 1984) puts part boundaries on lines of negative curvature; here they are
+// found by a watershed on a concavity measured at a scale, after Mangan and Whitaker
+// ("Partitioning 3D surface meshes using watershed segmentation", TVCG 1999), who flood a
+// curvature over the faces. Departures: the concavity is the mean curvature integrated over a ball
+// from the edges' dihedral angles (robust on the slivers of CAD exports, where per-vertex cotan
+// curvature is not, and it sees a rounded fillet as the same crease as a sharp edge), and only the
+// patches a band of strong concavity separates seed the flood (no over-segmentation by noise).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "reebshape/mesh/mesh.hpp"
+#include "reebshape/mesh/topology.hpp"
+
+namespace reebshape {
+
+struct CreaseParams {
+  /// The ball's radius as a fraction of each component's size sqrt(area / 4 pi) (the radius of
+  /// the sphere of the same area).
+  double radius = 0.1;
+  /// A face is in a crease band when its concavity (see face_concavity) exceeds this. A sharp
+  /// right-angled concave edge through the ball's centre scores 1/2, a 30-degree one 1/6; a
+  /// concave cylinder of radius R scores r / 2R (r the ball's radius).
+  double threshold = 0.15;
+  /// Patches between crease bands seed the flood only when they hold this fraction of their
+  /// component's area.
+  double min_area = 0.03;
+  /// ... and only when they bulge: their integrated mean curvature (from their own edges) over
+  /// their boundary's length is at least this (pi/4 for a boss with a sharp rim; 0 for the flat
+  /// floor of a cavity, which a concave ring encloses too but nobody calls a part).
+  double min_convexity = 0.25;
+};
+
+/// Per face: r * (mean curvature integrated over the ball of radius r at the face's centroid) /
+/// (pi r^2), with the integral 1/2 sum_e theta_e |e ∩ ball| over the edges reached from the face
+/// inside the ball (theta_e the signed dihedral angle, positive where the surface folds inward).
+/// Scale-free: 1/2 * r/rho on a concave cylinder of radius rho, negative where convex. Outward is
+/// told by each closed component's signed volume; open components trust their winding. Edges that
+/// are boundary, non-manifold or between inconsistently wound faces count 0. `edge_angle`, when
+/// given, receives theta_e per topology edge.
+std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, const CreaseParams& params,
+                                   std::vector<double>* edge_angle = nullptr);
+
+struct CreasePatches {
+  /// Per face: its patch, in [0, patch_count). A component with fewer than two seed patches is
+  /// one patch.
+  std::vector<std::uint32_t> face_patch;
+  std::size_t patch_count = 0;
+  std::vector<double> concavity;  ///< face_concavity
+};
+
+/// The surface cut along its concave creases: the patches of faces below the threshold that hold
+/// at least min_area of their component and bulge (min_convexity) seed a priority flood in increasing
+/// concavity (the watershed), so patches meet on the crease's ridge of concavity. O(F log F) plus the balls.
+CreasePatches crease_patches(const Mesh& mesh, const Topology& topology, const CreaseParams& params = {});
+
+}  // namespace reebshape
