@@ -44,6 +44,10 @@ target_include_directories(SuiteSparse::CHOLMOD INTERFACE ${CHOLMOD_INCLUDE_DIR}
 target_link_libraries(SuiteSparse::CHOLMOD INTERFACE ${CHOLMOD_LIBRARY})
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
+# Glue code (the CLI, the tests) is compiled at -O1 in optimized builds: it is not where the time
+# goes when it runs, and -O3 doubles its compile time.
+set(REEBSHAPE_GLUE_OPTIMIZATION $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+
 # One static library per module, so that the dependency order of docs/ARCHITECTURE.md is
 # enforced by the linker: a module may only link the modules above it.
 function(reebshape_module name)
@@ -78,7 +82,10 @@ target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reeb
 file(GLOB REEBSHAPE_CLI_SRCS CONFIGURE_DEPENDS apps/cli/*.cpp)
 add_executable(reebshape_cli ${REEBSHAPE_CLI_SRCS})
 set_target_properties(reebshape_cli PROPERTIES OUTPUT_NAME reebshape)
-target_compile_options(reebshape_cli PRIVATE ${REEBSHAPE_WARNINGS})
+target_compile_options(reebshape_cli PRIVATE ${REEBSHAPE_WARNINGS} ${REEBSHAPE_GLUE_OPTIMIZATION})
+# The CLI is glue around the library (which keeps -O3); most of its compile time is parsing and
+# instantiating CLI11 and nlohmann-json, so they are precompiled once and the glue built at -O1.
+target_precompile_headers(reebshape_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h>)
 target_link_libraries(reebshape_cli PRIVATE reebshape CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads)
 
 if(REEBSHAPE_BUILD_TESTS)

@@ -20,11 +20,11 @@ namespace reebshape {
 struct CreaseParams {
   /// The ball's radius as a fraction of each component's size sqrt(area / 4 pi) (the radius of
   /// the sphere of the same area).
-  double radius = 0.1;
+  double radius = 0.07;
   /// A face is in a crease band when its concavity (see face_concavity) exceeds this. A sharp
   /// right-angled concave edge through the ball's centre scores 1/2, a 30-degree one 1/6; a
   /// concave cylinder of radius R scores r / 2R (r the ball's radius).
-  double threshold = 0.15;
+  double threshold = 0.05;
   /// Patches between crease bands seed the flood only when they hold this fraction of their
   /// component's area.
   double min_area = 0.03;
