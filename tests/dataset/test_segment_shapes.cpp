@@ -110,11 +110,11 @@ TEST(ShapesDevSegment, DefaultsAgainstThePeople) {
     return sum / static_cast<double>(per_class.size());
   };
   const double mine = mean_of_classes(ours), theirs = mean_of_classes(people);
-  // People: the paper's ~0.10 (0.109 on these 190 models). Ours: 0.179 measured (0.208 without
+  // People: the paper's ~0.10 (0.109 on these 190 models). Ours: 0.157 measured (0.208 without
   // the crease cuts); a regression guard.
   EXPECT_NEAR(theirs, 0.109, 0.005);
-  EXPECT_LT(mine, 0.19);
-  // Mechanical parts are cut at their concave creases (0.377 without the crease cuts, 0.145 with).
+  EXPECT_LT(mine, 0.17);
+  // Mechanical parts are cut at their concave creases (0.377 without the crease cuts).
   {
     std::map<std::string, std::vector<double>> one{{"Mech", ours["Mech"]}};
     EXPECT_LT(mean_of_classes(one), 0.2);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "reebshape/mesh/generators.hpp"
@@ -12,20 +13,36 @@
 namespace reebshape {
 namespace {
 
-// On a sphere of radius R, H = 1/R and the ball of radius r cuts a cap of area pi r^2 exactly, so
-// the concavity is -r/R everywhere: -radius (sqrt(area / 4 pi) = R). Outward is told by the
-// volume, so winding the faces the other way changes nothing.
-TEST(Creases, SphereConcavityIsMinusTheRadiusRatioInEitherWinding) {
+// On a sphere of radius R both principal curvatures are 1/R and the ball of radius r cuts a cap of
+// area pi r^2 exactly, so the concavity is -r/2R everywhere: -radius/2 (sqrt(area / 4 pi) = R).
+// Outward is told by the volume, so winding the faces the other way changes nothing.
+TEST(Creases, SphereConcavityIsMinusHalfTheRadiusRatioInEitherWinding) {
   Mesh mesh = make_sphere(4);
   for (Vec3& p : mesh.positions) p = p * 3.0;
   const CreaseParams params{.radius = 0.1};
   const std::vector<double> c = face_concavity(mesh, compute_topology(mesh), params);
   const double mean = std::accumulate(c.begin(), c.end(), 0.0) / static_cast<double>(c.size());
-  EXPECT_NEAR(mean, -0.1, 0.005);
-  EXPECT_LT(*std::max_element(c.begin(), c.end()), -0.08);
+  EXPECT_NEAR(mean, -0.05, 0.003);
+  EXPECT_LT(*std::max_element(c.begin(), c.end()), -0.04);
   for (Triangle& t : mesh.triangles) std::swap(t[1], t[2]);
   const std::vector<double> flipped = face_concavity(mesh, compute_topology(mesh), params);
   for (std::size_t f = 0; f < c.size(); ++f) ASSERT_NEAR(flipped[f], c[f], 1e-12);
+}
+
+// A straight tube is flat along its axis: its most concave principal curvature is 0 (the mean
+// curvature would be half the convex one around it).
+TEST(Creases, ConvexTubeIsNotConcaveAlongItsAxis) {
+  const Mesh mesh = make_capsule(0.5, 6.0, 96, 48);
+  const std::vector<double> c = face_concavity(mesh, compute_topology(mesh), {});
+  std::size_t middle = 0;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const double z = (mesh.positions[t[0]].z + mesh.positions[t[1]].z + mesh.positions[t[2]].z) / 3;
+    if (std::abs(z - 3.0) > 1.0) continue;  // the cylinder's middle, well away from the caps
+    ++middle;
+    EXPECT_NEAR(c[f], 0.0, 0.01) << "face " << f;
+  }
+  EXPECT_GT(middle, 100u);
 }
 
 TEST(Creases, SmoothShapesAreOnePatch) {

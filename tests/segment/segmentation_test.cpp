@@ -188,10 +188,10 @@ TEST(Segmentation, SegmentsAskedForAndComponents) {
 }
 
 // Shapes of known parts (PartShape), at grid cell 0.025: the finest level against the true parts.
-// The octopus gets its nine parts (1 - RI 0.008 measured; junction and crease cuts both near each
+// The octopus gets its nine parts (1 - RI 0.014 measured; junction and crease cuts both near each
 // tentacle's root leave a few thin bands, hence up to 14 segments), the cup its body and handle
-// (0.051), the bracket its plate, block and boss (0.005, by crease cuts alone), the chair its legs,
-// but its back's cut falls away from the crease where it meets the seat (0.295: they meet without
+// (0.019), the bracket its plate, block and boss (0.008, by crease cuts alone), the chair its legs,
+// but its back's cut falls away from the crease where it meets the seat (0.273: they meet without
 // a narrowing, and the crease is open at the back). The bounds are what was measured plus a
 // margin: a regression guard.
 TEST(Segmentation, PartShapesAgainstTheirTrueParts) {
@@ -202,8 +202,8 @@ TEST(Segmentation, PartShapesAgainstTheirTrueParts) {
     std::size_t min_segments, max_segments;
   };
   for (const Case& c :
-       {Case{"octopus", octopus_shape(), 0.02, 9, 14}, Case{"chair", chair_shape(), 0.33, 5, 7},
-        Case{"cup", cup_shape(), 0.08, 2, 4}, Case{"bracket", bracket_shape(), 0.02, 3, 3}}) {
+       {Case{"octopus", octopus_shape(), 0.02, 9, 14}, Case{"chair", chair_shape(), 0.31, 5, 9},
+        Case{"cup", cup_shape(), 0.04, 2, 4}, Case{"bracket", bracket_shape(), 0.02, 3, 3}}) {
     const Mesh mesh = make_part_shape(c.shape, 0.025);
     const SegmentedShape r = segment(mesh, feature_field(mesh), 0.02);
     expect_valid_hierarchy(mesh, r.segmentation);

@@ -116,7 +116,7 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
           if (!(r > 0)) continue;
           const Vec3 c = (corner(mesh, f, 0) + corner(mesh, f, 1) + corner(mesh, f, 2)) / 3.0;
           const u32 stamp = static_cast<u32>(f);
-          double sum = 0;
+          double t[6] = {0, 0, 0, 0, 0, 0};  // xx xy xz yy yz zz of sum theta |e ∩ B| e e^T / |e|^2
           s.stack.assign(1, stamp);
           s.face_stamp[f] = stamp;
           while (!s.stack.empty()) {
@@ -128,7 +128,10 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
               const double l =
                   chord(mesh.positions[topology.edges[e][0]], mesh.positions[topology.edges[e][1]], c, r);
               if (!(l > 0)) continue;
-              sum += theta[e] * l;
+              const Vec3 d = mesh.positions[topology.edges[e][1]] - mesh.positions[topology.edges[e][0]];
+              const double w = theta[e] * l / dot(d, d);
+              t[0] += w * d.x * d.x, t[1] += w * d.x * d.y, t[2] += w * d.x * d.z;
+              t[3] += w * d.y * d.y, t[4] += w * d.y * d.z, t[5] += w * d.z * d.z;
               for (const u32 y : topology.edge_faces.row(e))
                 if (s.face_stamp[y] != stamp) {
                   s.face_stamp[y] = stamp;
@@ -136,7 +139,22 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
                 }
             }
           }
-          out[f] = 0.5 * sum / (std::numbers::pi * r);
+          // The tensor restricted to the face's tangent plane (u, v); its eigenvalues are the
+          // integrated principal curvatures (with their directions swapped: a crease's curvature
+          // lies along the crease's edges), the largest the most concave.
+          const Vec3 n = unit_normal(mesh, f);
+          if (dot(n, n) == 0) continue;
+          Vec3 u = std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
+          u = u / norm(u);
+          const Vec3 v = cross(n, u);
+          const auto form = [&](Vec3 a, Vec3 b) {
+            return a.x * (t[0] * b.x + t[1] * b.y + t[2] * b.z) +
+                   a.y * (t[1] * b.x + t[3] * b.y + t[4] * b.z) +
+                   a.z * (t[2] * b.x + t[4] * b.y + t[5] * b.z);
+          };
+          const double a = form(u, u), b = form(u, v), d = form(v, v);
+          const double largest = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+          out[f] = 0.5 * largest / (std::numbers::pi * r);
         }
       });
   if (edge_angle) *edge_angle = std::move(theta);

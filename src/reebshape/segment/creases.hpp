@@ -3,10 +3,13 @@
 // recognition", Cognition 1984) puts part boundaries on lines of negative curvature; here they are
 // found by a watershed on a concavity measured at a scale, after Mangan and Whitaker
 // ("Partitioning 3D surface meshes using watershed segmentation", TVCG 1999), who flood a
-// curvature over the faces. Departures: the concavity is the mean curvature integrated over a ball
-// from the edges' dihedral angles (robust on the slivers of CAD exports, where per-vertex cotan
-// curvature is not, and it sees a rounded fillet as the same crease as a sharp edge), and only the
-// patches a band of strong concavity separates seed the flood (no over-segmentation by noise).
+// curvature over the faces. Departures: the concavity is the most concave principal curvature of
+// the curvature tensor integrated over a ball from the edges' dihedral angles (Cohen-Steiner and
+// Morvan, "Restricted Delaunay triangulations and normal cycle", SoCG 2003): robust on the slivers
+// of CAD exports, where per-vertex cotan curvature is not, it sees a rounded fillet as the same
+// crease as a sharp edge, and a limb's root (concave along the limb, convex around it) as concave,
+// which the mean curvature does not; and only the patches a band of strong concavity separates
+// seed the flood (no over-segmentation by noise).
 #pragma once
 
 #include <cstdint>
@@ -20,24 +23,26 @@ namespace reebshape {
 struct CreaseParams {
   /// The ball's radius as a fraction of each component's size sqrt(area / 4 pi) (the radius of
   /// the sphere of the same area).
-  double radius = 0.07;
+  double radius = 0.1;
   /// A face is in a crease band when its concavity (see face_concavity) exceeds this. A sharp
-  /// right-angled concave edge through the ball's centre scores 1/2, a 30-degree one 1/6; a
-  /// concave cylinder of radius R scores r / 2R (r the ball's radius).
+  /// right-angled concave edge through the ball's centre scores 1/2, a 30-degree one 1/6; the
+  /// inside of a cylinder of radius R scores r / 2R (r the ball's radius), a convex tube 0.
   double threshold = 0.05;
   /// Patches between crease bands seed the flood only when they hold this fraction of their
   /// component's area.
-  double min_area = 0.03;
+  double min_area = 0.01;
   /// ... and only when they bulge: their integrated mean curvature (from their own edges) over
   /// their boundary's length is at least this (pi/4 for a boss with a sharp rim; 0 for the flat
   /// floor of a cavity, which a concave ring encloses too but nobody calls a part).
   double min_convexity = 0.25;
 };
 
-/// Per face: r * (mean curvature integrated over the ball of radius r at the face's centroid) /
-/// (pi r^2), with the integral 1/2 sum_e theta_e |e ∩ ball| over the edges reached from the face
-/// inside the ball (theta_e the signed dihedral angle, positive where the surface folds inward).
-/// Scale-free: 1/2 * r/rho on a concave cylinder of radius rho, negative where convex. Outward is
+/// Per face: 1/(2 pi r) times the largest eigenvalue, in the face's tangent plane, of the integrated
+/// curvature tensor sum_e theta_e |e ∩ ball| e e^T / |e|^2 over the edges reached from the face
+/// inside the ball of radius r at its centroid (theta_e the signed dihedral angle, positive where
+/// the surface folds inward): r/2 times the most concave principal curvature, averaged over the
+/// ball. Scale-free: -r/2R on a sphere of radius R, 0 on a convex tube, r/2R inside a cylinder,
+/// 1/2 on a right-angled concave crease. Outward is
 /// told by each closed component's signed volume; open components trust their winding. Edges that
 /// are boundary, non-manifold or between inconsistently wound faces count 0. `edge_angle`, when
 /// given, receives theta_e per topology edge.

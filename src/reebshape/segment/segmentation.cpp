@@ -452,7 +452,7 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     }
   }
 
-  // Level 3: the regions. Level 2: regions joined across constriction borders. Level 1: the core
+  // Level 3: the regions. Level 2: regions joined across constriction and crease borders. Level 1: the core
   // (the level-2 part of largest area of each component, with the tipless dead ends around it)
   // and the limbs (connected sets of the other parts). Level 0: the components.
   std::vector<u32> region_of(np);
@@ -469,7 +469,7 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
   };
   for (const u32 r : alive)
     for (const auto& [n, b] : rg[r].borders)
-      if (b.constriction > 0.5 * b.length) {
+      if (b.constriction + b.crease > 0.5 * b.length) {  // geometric cuts, not topological ones
         const u32 a = find_part(r), c = find_part(n);
         if (a != c) part_of[std::max(a, c)] = std::min(a, c);
       }
