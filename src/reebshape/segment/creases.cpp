@@ -1,6 +1,7 @@
 #include "reebshape/segment/creases.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -99,26 +100,53 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
       radius[c] = params.radius * std::sqrt(area[c] / (4 * std::numbers::pi));
   }
 
-  // Per face, a walk over the faces whose edges reach into the ball (the surface piece around
-  // the face, not faces of another part that the ball happens to hold). Stamps avoid clearing.
+  // Per edge, theta e e^T / |e|^2 (xx xy xz yy yz zz): the ball's tensor is the sum of these
+  // times each edge's length inside the ball.
+  std::vector<std::array<double, 6>> edge_tensor(ne);
+  tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t e) {
+    const Vec3 d = mesh.positions[topology.edges[e][1]] - mesh.positions[topology.edges[e][0]];
+    const double dd = dot(d, d);
+    const double w = dd > 0 ? theta[e] / dd : 0;
+    edge_tensor[e] = {w * d.x * d.x, w * d.x * d.y, w * d.x * d.z,
+                      w * d.y * d.y, w * d.y * d.z, w * d.z * d.z};
+  });
+  // Unit vertex normals (area-weighted face normals).
+  std::vector<Vec3> normal(mesh.vertex_count(), Vec3{0, 0, 0});
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Vec3 n = cross(corner(mesh, f, 1) - corner(mesh, f, 0), corner(mesh, f, 2) - corner(mesh, f, 0)) *
+                   sign[topology.face_component[f]];
+    if (!std::isfinite(norm(n))) continue;
+    for (const u32 v : mesh.triangles[f]) normal[v] = normal[v] + n;
+  }
+
+  // Per vertex (half as many balls as faces; a face takes the mean of its corners), a walk over
+  // the faces whose edges reach into the ball (the surface piece around the vertex, not faces of
+  // another part that the ball happens to hold). Stamps avoid clearing.
   struct Scratch {
     std::vector<u32> face_stamp, edge_stamp, stack;
   };
   tbb::enumerable_thread_specific<Scratch> scratch([&] {
     return Scratch{std::vector<u32>(nf, kInvalid), std::vector<u32>(ne, kInvalid), {}};
   });
-  std::vector<double> out(nf, 0);
+  const std::size_t nv = mesh.vertex_count();
+  std::vector<double> at_vertex(nv, 0);
   tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nf, 256), [&](const tbb::blocked_range<std::size_t>& range) {
+      tbb::blocked_range<std::size_t>(0, nv, 256), [&](const tbb::blocked_range<std::size_t>& range) {
         Scratch& s = scratch.local();
-        for (std::size_t f = range.begin(); f != range.end(); ++f) {
-          const double r = radius[topology.face_component[f]];
+        for (std::size_t vertex = range.begin(); vertex != range.end(); ++vertex) {
+          const auto around = topology.vertex_faces.row(vertex);
+          const double nn = norm(normal[vertex]);
+          if (around.empty() || !(nn > 0)) continue;
+          const double r = radius[topology.face_component[around[0]]];
           if (!(r > 0)) continue;
-          const Vec3 c = (corner(mesh, f, 0) + corner(mesh, f, 1) + corner(mesh, f, 2)) / 3.0;
-          const u32 stamp = static_cast<u32>(f);
-          double t[6] = {0, 0, 0, 0, 0, 0};  // xx xy xz yy yz zz of sum theta |e ∩ B| e e^T / |e|^2
-          s.stack.assign(1, stamp);
-          s.face_stamp[f] = stamp;
+          const Vec3 c = mesh.positions[vertex];
+          const u32 stamp = static_cast<u32>(vertex);
+          double t[6] = {0, 0, 0, 0, 0, 0};
+          s.stack.clear();
+          for (const u32 f : around) {
+            s.face_stamp[f] = stamp;
+            s.stack.push_back(f);
+          }
           while (!s.stack.empty()) {
             const u32 x = s.stack.back();
             s.stack.pop_back();
@@ -128,10 +156,8 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
               const double l =
                   chord(mesh.positions[topology.edges[e][0]], mesh.positions[topology.edges[e][1]], c, r);
               if (!(l > 0)) continue;
-              const Vec3 d = mesh.positions[topology.edges[e][1]] - mesh.positions[topology.edges[e][0]];
-              const double w = theta[e] * l / dot(d, d);
-              t[0] += w * d.x * d.x, t[1] += w * d.x * d.y, t[2] += w * d.x * d.z;
-              t[3] += w * d.y * d.y, t[4] += w * d.y * d.z, t[5] += w * d.z * d.z;
+              const std::array<double, 6>& k = edge_tensor[e];
+              for (int i = 0; i < 6; ++i) t[i] += k[i] * l;
               for (const u32 y : topology.edge_faces.row(e))
                 if (s.face_stamp[y] != stamp) {
                   s.face_stamp[y] = stamp;
@@ -139,11 +165,10 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
                 }
             }
           }
-          // The tensor restricted to the face's tangent plane (u, v); its eigenvalues are the
-          // integrated principal curvatures (with their directions swapped: a crease's curvature
-          // lies along the crease's edges), the largest the most concave.
-          const Vec3 n = unit_normal(mesh, f);
-          if (dot(n, n) == 0) continue;
+          // The tensor restricted to the tangent plane (u, v); its eigenvalues are the integrated
+          // principal curvatures (with their directions swapped: a crease's curvature lies along
+          // the crease's edges), the largest the most concave.
+          const Vec3 n = normal[vertex] / nn;
           Vec3 u = std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
           u = u / norm(u);
           const Vec3 v = cross(n, u);
@@ -154,9 +179,14 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
           };
           const double a = form(u, u), b = form(u, v), d = form(v, v);
           const double largest = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
-          out[f] = 0.5 * largest / (std::numbers::pi * r);
+          at_vertex[vertex] = 0.5 * largest / (std::numbers::pi * r);
         }
       });
+  std::vector<double> out(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Triangle& tri = mesh.triangles[f];
+    out[f] = (at_vertex[tri[0]] + at_vertex[tri[1]] + at_vertex[tri[2]]) / 3.0;
+  }
   if (edge_angle) *edge_angle = std::move(theta);
   return out;
 }

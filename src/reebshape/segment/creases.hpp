@@ -23,7 +23,7 @@ namespace reebshape {
 struct CreaseParams {
   /// The ball's radius as a fraction of each component's size sqrt(area / 4 pi) (the radius of
   /// the sphere of the same area).
-  double radius = 0.1;
+  double radius = 0.07;
   /// A face is in a crease band when its concavity (see face_concavity) exceeds this. A sharp
   /// right-angled concave edge through the ball's centre scores 1/2, a 30-degree one 1/6; the
   /// inside of a cylinder of radius R scores r / 2R (r the ball's radius), a convex tube 0.
@@ -37,15 +37,14 @@ struct CreaseParams {
   double min_convexity = 0.25;
 };
 
-/// Per face: 1/(2 pi r) times the largest eigenvalue, in the face's tangent plane, of the integrated
-/// curvature tensor sum_e theta_e |e ∩ ball| e e^T / |e|^2 over the edges reached from the face
-/// inside the ball of radius r at its centroid (theta_e the signed dihedral angle, positive where
-/// the surface folds inward): r/2 times the most concave principal curvature, averaged over the
-/// ball. Scale-free: -r/2R on a sphere of radius R, 0 on a convex tube, r/2R inside a cylinder,
-/// 1/2 on a right-angled concave crease. Outward is
-/// told by each closed component's signed volume; open components trust their winding. Edges that
-/// are boundary, non-manifold or between inconsistently wound faces count 0. `edge_angle`, when
-/// given, receives theta_e per topology edge.
+/// Per face: the mean over its corners of 1/(2 pi r) times the largest eigenvalue, in the vertex's
+/// tangent plane, of the integrated curvature tensor sum_e theta_e |e ∩ ball| e e^T / |e|^2 over
+/// the edges reached from the vertex inside the ball of radius r around it (theta_e the signed dihedral
+/// angle, positive where the surface folds inward): r/2 times the most concave principal curvature, averaged
+/// over the ball. Scale-free: -r/2R on a sphere of radius R, 0 on a convex tube, r/2R inside a cylinder, 1/2
+/// on a right-angled concave crease. Outward is told by each closed component's signed volume; open
+/// components trust their winding. Edges that are boundary, non-manifold or between inconsistently wound
+/// faces count 0. `edge_angle`, when given, receives theta_e per topology edge.
 std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, const CreaseParams& params,
                                    std::vector<double>* edge_angle = nullptr);
 
