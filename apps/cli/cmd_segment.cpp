@@ -109,7 +109,7 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
                "merge the pieces around maxima of f that hold no feature point into a neighbour");
   app.add_option("--level", o.level,
                  "hierarchy level written: 0 components, 1 core and limbs, 2 parts between "
-                 "topological transitions, 3 parts between constrictions")
+                 "topological transitions, 3 parts between constrictions and creases")
       ->capture_default_str()
       ->check(CLI::Range(0, kFinestLevel));
   app.add_option("--segments", o.params.segments,

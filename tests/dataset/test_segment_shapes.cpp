@@ -110,7 +110,7 @@ TEST(ShapesDevSegment, DefaultsAgainstThePeople) {
     return sum / static_cast<double>(per_class.size());
   };
   const double mine = mean_of_classes(ours), theirs = mean_of_classes(people);
-  // People: the paper's ~0.10 (0.109 on these 190 models). Ours: 0.157 measured (0.208 without
+  // People: the paper's ~0.10 (0.109 on these 190 models). Ours: 0.161 measured (0.208 without
   // the crease cuts); a regression guard.
   EXPECT_NEAR(theirs, 0.109, 0.005);
   EXPECT_LT(mine, 0.17);

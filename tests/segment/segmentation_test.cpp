@@ -188,10 +188,10 @@ TEST(Segmentation, SegmentsAskedForAndComponents) {
 }
 
 // Shapes of known parts (PartShape), at grid cell 0.025: the finest level against the true parts.
-// The octopus gets its nine parts (1 - RI 0.014 measured; junction and crease cuts both near each
+// The octopus gets its nine parts (1 - RI 0.008 measured; junction and crease cuts both near each
 // tentacle's root leave a few thin bands, hence up to 14 segments), the cup its body and handle
-// (0.019), the bracket its plate, block and boss (0.008, by crease cuts alone), the chair its legs,
-// but its back's cut falls away from the crease where it meets the seat (0.273: they meet without
+// (0.017), the bracket its plate, block and boss (0.009, by crease cuts alone), the chair its legs,
+// but its back's cut falls away from the crease where it meets the seat (0.269: they meet without
 // a narrowing, and the crease is open at the back). The bounds are what was measured plus a
 // margin: a regression guard.
 TEST(Segmentation, PartShapesAgainstTheirTrueParts) {

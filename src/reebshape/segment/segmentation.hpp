@@ -79,7 +79,7 @@ struct SegmentationLevel {
 };
 
 /// Levels: 0 = one segment per component; 1 = core and limbs; 2 = limbs cut at their topological
-/// transitions (Reeb nodes); 3 = every remaining constriction. Every level partitions the same
+/// transitions (Reeb nodes); 3 = every remaining constriction and crease. Every level partitions the same
 /// faces; a level's segments are unions of the next level's.
 struct Segmentation {
   std::vector<SegmentationLevel> levels;
