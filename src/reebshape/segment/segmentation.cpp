@@ -29,6 +29,7 @@ struct Border {
   double constriction = 0;
   double junction = 0;
   double crease = 0;
+  double crease_across_arc = 0;  ///< the part of `crease` between pieces of one arc (across a limb)
   bool strong() const { return constriction + junction + crease > 0.5 * length; }
 };
 
@@ -89,6 +90,7 @@ class RegionGraph {
       mine.constriction += border.constriction;
       mine.junction += border.junction;
       mine.crease += border.crease;
+      mine.crease_across_arc += border.crease_across_arc;
       other.borders[into] = mine;
     }
     b.borders.erase(from);
@@ -373,8 +375,10 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
             border.constriction += length;
           else if (across_level)
             border.junction += length;
-          else if (crease)
+          else if (crease) {
             border.crease += length;
+            if (raw.piece_arc[a] == raw.piece_arc[b]) border.crease_across_arc += length;
+          }
         }
       }
   }
@@ -452,7 +456,9 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     }
   }
 
-  // Level 3: the regions. Level 2: regions joined across constriction and crease borders. Level 1: the core
+  // Level 3: the regions. Level 2: regions joined across constriction borders and crease
+  // borders that cut across one arc (as a constriction does; not those between a limb's arc and
+  // the body's). Level 1: the core
   // (the level-2 part of largest area of each component, with the tipless dead ends around it)
   // and the limbs (connected sets of the other parts). Level 0: the components.
   std::vector<u32> region_of(np);
@@ -469,7 +475,7 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
   };
   for (const u32 r : alive)
     for (const auto& [n, b] : rg[r].borders)
-      if (b.constriction + b.crease > 0.5 * b.length) {  // geometric cuts, not topological ones
+      if (b.constriction + b.crease_across_arc > 0.5 * b.length) {
         const u32 a = find_part(r), c = find_part(n);
         if (a != c) part_of[std::max(a, c)] = std::min(a, c);
       }
