@@ -8,6 +8,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The module libraries are static, and the Python module links them into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 option(REEBSHAPE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REEBSHAPE_BUILD_BENCH "Build the benchmarks (needs OpenMesh)" OFF)
@@ -32,7 +35,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(FastFloat REQUIRED)
 find_package(tinyobjloader REQUIRED)
-find_package(embree 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -42,7 +44,25 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 add_library(SuiteSparse::CHOLMOD INTERFACE IMPORTED)
 target_include_directories(SuiteSparse::CHOLMOD INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(SuiteSparse::CHOLMOD INTERFACE ${CHOLMOD_LIBRARY})
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# Rendering is optional: the core builds without Embree and cairo. Modules listed in
+# REEBSHAPE_DISABLED_MODULES are skipped by reebshape_module() and left out of the umbrella target.
+find_package(embree 3 QUIET)
+pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo)
+if(embree_FOUND AND CAIRO_FOUND)
+  set(_render_default ON)
+else()
+  set(_render_default OFF)
+endif()
+option(REEBSHAPE_RENDER "Build the render module and the CLI's pictures (needs Embree 3 and cairo)" ${_render_default})
+if(REEBSHAPE_RENDER AND NOT (embree_FOUND AND CAIRO_FOUND))
+  message(FATAL_ERROR "REEBSHAPE_RENDER is ON but Embree 3 or cairo was not found (libembree-dev, libcairo2-dev)")
+endif()
+set(REEBSHAPE_DISABLED_MODULES "")
+if(NOT REEBSHAPE_RENDER)
+  list(APPEND REEBSHAPE_DISABLED_MODULES render)
+endif()
+message(STATUS "reebshape: rendering ${REEBSHAPE_RENDER}")
 
 # Glue code (the CLI, the tests) is compiled at -O1 in optimized builds: it is not where the time
 # goes when it runs, and -O3 doubles its compile time.
@@ -52,32 +72,45 @@ set(REEBSHAPE_GLUE_OPTIMIZATION $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
 # enforced by the linker: a module may only link the modules above it.
 function(reebshape_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  if(name IN_LIST REEBSHAPE_DISABLED_MODULES)
+    return()
+  endif()
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/reebshape/${name}/*.cpp)
   if(_srcs)
     add_library(reebshape_${name} STATIC ${_srcs})
-    target_include_directories(reebshape_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_include_directories(reebshape_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_compile_options(reebshape_${name} PRIVATE ${REEBSHAPE_WARNINGS})
     target_link_libraries(reebshape_${name} PUBLIC ${M_DEPS})
   else()  # a module that is headers only (so far)
     add_library(reebshape_${name} INTERFACE)
-    target_include_directories(reebshape_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_include_directories(reebshape_${name} INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(reebshape_${name} INTERFACE ${M_DEPS})
   endif()
   add_library(reebshape::${name} ALIAS reebshape_${name})
+  # Installed as reebshape::<name>, like the alias; the install section at the end goes over this list.
+  set_target_properties(reebshape_${name} PROPERTIES EXPORT_NAME ${name})
+  target_compile_features(reebshape_${name} INTERFACE cxx_std_20)  # for consumers of the package
+  set_property(GLOBAL APPEND PROPERTY REEBSHAPE_MODULES ${name})
 endfunction()
 
 reebshape_module(common DEPS fmt::fmt)
 reebshape_module(mesh DEPS reebshape::common)
-reebshape_module(io DEPS reebshape::mesh ZLIB::ZLIB FastFloat::fast_float tinyobjloader::tinyobjloader_double)
 reebshape_module(fields DEPS reebshape::mesh Eigen3::Eigen SuiteSparse::CHOLMOD TBB::tbb)
 reebshape_module(render DEPS reebshape::mesh embree PkgConfig::CAIRO stb Threads::Threads)
 reebshape_module(reeb DEPS reebshape::mesh reebshape::fields)
 reebshape_module(skeleton DEPS reebshape::reeb)
 reebshape_module(segment DEPS reebshape::skeleton)
+reebshape_module(pipeline DEPS reebshape::segment FastFloat::fast_float)
+# io writes and reads every result type (the versioned JSON formats, DOT, VTK), so it comes after
+# the pipeline; no algorithm module uses it.
+reebshape_module(io DEPS reebshape::pipeline ZLIB::ZLIB FastFloat::fast_float tinyobjloader::tinyobjloader_double
+                 nlohmann_json::nlohmann_json)
 
 # The whole core as one target for applications.
 add_library(reebshape INTERFACE)
-target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::io reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton reebshape::segment)
+target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton reebshape::segment reebshape::pipeline reebshape::io)
 
 file(GLOB REEBSHAPE_CLI_SRCS CONFIGURE_DEPENDS apps/cli/*.cpp)
 add_executable(reebshape_cli ${REEBSHAPE_CLI_SRCS})
@@ -98,3 +131,15 @@ endif()
 if(REEBSHAPE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Modules switched off by an option (REEBSHAPE_DISABLED_MODULES) leave the umbrella target.
+get_target_property(_umbrella reebshape INTERFACE_LINK_LIBRARIES)
+foreach(_m IN LISTS REEBSHAPE_DISABLED_MODULES)
+  list(REMOVE_ITEM _umbrella reebshape::${_m})
+endforeach()
+set_property(TARGET reebshape PROPERTY INTERFACE_LINK_LIBRARIES ${_umbrella})
+# Without rendering the CLI leaves out its picture options (#if REEBSHAPE_HAVE_RENDER in apps/cli).
+target_compile_definitions(reebshape_cli PRIVATE REEBSHAPE_HAVE_RENDER=$<BOOL:${REEBSHAPE_RENDER}>)
+
+# cmake --install: headers, libraries, the CMake package and reebshape.pc (cmake/install.cmake).
+include(cmake/install.cmake)

@@ -24,9 +24,11 @@
 
 #include "commands.hpp"
 #include "reebshape/common/error.hpp"
+#include "reebshape/io/csv.hpp"
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/read_mesh.hpp"
 #include "reebshape/io/write_mesh.hpp"
+#include "reebshape/mesh/polygon_labels.hpp"
 #include "reebshape/mesh/topology.hpp"
 #include "reebshape/segment/seg_metrics.hpp"
 
@@ -82,33 +84,19 @@ bool id_less(const std::string& a, const std::string& b) {
 
 /// classes.csv: "model_id,class" lines, an optional header (first line starting with "model_id").
 std::map<std::string, std::string> read_classes(const std::string& path) {
-  const std::string text = read_file_bytes(path);
   std::map<std::string, std::string> out;
-  std::size_t line_no = 0, pos = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    if (line_no == 1 && line.rfind("model_id", 0) == 0) continue;
-    const std::size_t comma = line.find(',');
-    if (comma == std::string::npos || comma == 0 || comma + 1 == line.size())
-      throw_at_line(path, line_no, "expected \"model_id,class\"");
-    out[line.substr(0, comma)] = line.substr(comma + 1);
+  for (const CsvRow& row : read_csv(path).rows) {
+    if (row.line == 1 && row.cells[0] == "model_id") continue;
+    if (row.cells.size() != 2 || row.cells[0].empty() || row.cells[1].empty())
+      throw_at_line(path, row.line, "expected \"model_id,class\"");
+    out[row.cells[0]] = row.cells[1];
   }
   return out;
 }
 
 /// Labels per triangle of the mesh: a .seg file holds one label per face of the file (per polygon).
 std::vector<std::int32_t> read_labels(const fs::path& path, const Mesh& mesh) {
-  const std::vector<std::int32_t> per_polygon = read_face_labels(path, mesh.polygon_count);
-  if (mesh.polygon_count == mesh.face_count()) return per_polygon;
-  std::vector<std::int32_t> labels(mesh.face_count());
-  for (std::size_t t = 0; t < labels.size(); ++t) labels[t] = per_polygon[mesh.polygon_of(t)];
-  return labels;
+  return triangle_labels(mesh, read_face_labels(path, source_face_count(mesh)));
 }
 
 std::vector<ModelScore> evaluate_model(const Model& model, const std::vector<Entry>& entries,

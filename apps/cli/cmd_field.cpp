@@ -12,6 +12,7 @@
 #include "mesh_options.hpp"
 #include "reebshape/common/error.hpp"
 #include "reebshape/io/element_files.hpp"
+#include "reebshape/io/json_formats.hpp"
 #include "reebshape/io/write_mesh.hpp"
 #include "reebshape/mesh/topology.hpp"
 #include "reebshape/render/render.hpp"
@@ -21,19 +22,19 @@ namespace {
 
 using nlohmann::json;
 
-struct FieldOptions {
+struct FieldCommandOptions {
   std::string mesh, type = "features", output, png, view = "iso";
   bool json = false;
-  FieldParameters parameters;
+  FieldOptions parameters;
   RepairOptions repairs;
 };
 
 }  // namespace
 
 Runner add_field_command(CLI::App& app, const Context& ctx) {
-  auto o = std::make_shared<FieldOptions>();
+  auto o = std::make_shared<FieldCommandOptions>();
   app.add_option("MESH", o->mesh, "mesh file")->required();
-  app.add_option("--type", o->type, "the field")->check(CLI::IsMember(field_type_names()));
+  app.add_option("--type", o->type, "the field")->check(CLI::IsMember(field_kind_names()));
   add_field_parameter_options(app, o->parameters);
   app.add_option("-o,--output", o->output,
                  "output: .txt (one value per line) or .ply (mesh with the scalar)");
@@ -59,14 +60,30 @@ Runner add_field_command(CLI::App& app, const Context& ctx) {
     const Topology topology = compute_topology(mesh);
     log_step(ctx, "topology", topo_clock);
 
+    const FieldSpec spec = resolve_field_spec(o->type, o->parameters, mesh);
     Overlay overlay;
     Stopwatch compute_clock;
-    const ComputedField field = compute_field(ctx, mesh, topology, o->type, o->parameters);
-    const std::vector<double>& values = field.values;
+    const ComputedField field = compute_field(mesh, topology, spec);
+    const std::vector<double>& values = field.field.values;
     for (std::size_t i = 0; i < field.feature_vertices.size(); ++i)
       overlay.points.push_back(
           {mesh.positions[field.feature_vertices[i]], {220, 30, 30}, 6.0, std::to_string(i)});
-    report.update(field.details);
+    if (uses_heat(spec.kind)) {
+      ctx.log->info("heat set-up: {:.3f} s", field.heat_setup_seconds);
+      report["heat_setup_seconds"] = field.heat_setup_seconds;
+    }
+    if (spec.kind == FieldKind::features) {
+      json points = json::array();
+      for (std::size_t i = 0; i < field.feature_vertices.size(); ++i)
+        points.push_back({{"vertex", field.feature_vertices[i]},
+                          {"component", field.feature_component[i]},
+                          {"position", vec3_json(mesh.positions[field.feature_vertices[i]])}});
+      report["feature_points"] = points;
+      report["feature_point_count"] = field.feature_vertices.size();
+    }
+    if (spec.kind == FieldKind::integral) report["base_vertices"] = field.base_vertices;
+    if (spec.kind == FieldKind::curvature_index) report["radius"] = field.radius;
+    report["parameters"] = field_parameters_json(spec);
     report["compute_seconds"] = log_step(ctx, "field", compute_clock);
     report["seconds"] = total.seconds();
 
@@ -90,7 +107,8 @@ Runner add_field_command(CLI::App& app, const Context& ctx) {
       params.isolines = 12;
       params.overlay = overlay;
       params.view = view_from_name(o->view).value_or(View::Iso);
-      if (o->type == "gaussian" || o->type == "mean" || o->type == "curvature-index") {
+      if (spec.kind == FieldKind::gaussian || spec.kind == FieldKind::mean ||
+          spec.kind == FieldKind::curvature_index) {
         params.colormap = Colormap::CoolWarm;
         // Symmetric range around 0 over the central 98% of the values, so outliers do not wash it out.
         std::vector<double> finite;

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "mesh_options.hpp"
+#include "reebshape/io/json_formats.hpp"
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/analysis.hpp"
 #include "reebshape/mesh/topology.hpp"

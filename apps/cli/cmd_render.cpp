@@ -8,6 +8,7 @@
 #include "reebshape/common/error.hpp"
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/write_mesh.hpp"
+#include "reebshape/mesh/polygon_labels.hpp"
 #include "reebshape/render/render.hpp"
 #include "render_options.hpp"
 
@@ -57,7 +58,7 @@ Runner add_render_command(CLI::App& app, const Context& ctx) {
     if (!o->face_labels.empty()) {
       if (o->repairs.any())
         throw InputError("--face-labels index the input's faces: do not combine with repairs");
-      params.face_labels = read_face_labels(o->face_labels, mesh.face_count());
+      params.face_labels = triangle_labels(mesh, read_face_labels(o->face_labels, source_face_count(mesh)));
     }
     Stopwatch render_clock;
     const Image image = render_mesh(mesh, params);

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "mesh_options.hpp"
+#include "reebshape/io/json_formats.hpp"
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/write_mesh.hpp"
 

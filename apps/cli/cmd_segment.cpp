@@ -23,9 +23,12 @@
 #include "commands.hpp"
 #include "graph_options.hpp"
 #include "reebshape/common/error.hpp"
+#include "reebshape/io/csv.hpp"
 #include "reebshape/io/element_files.hpp"
+#include "reebshape/io/json_formats.hpp"
 #include "reebshape/io/read_mesh.hpp"
 #include "reebshape/io/write_mesh.hpp"
+#include "reebshape/mesh/polygon_labels.hpp"
 #include "reebshape/render/render.hpp"
 #include "reebshape/segment/segmentation.hpp"
 #include "render_options.hpp"
@@ -46,24 +49,8 @@ struct SegmentInputOptions {
   int level = kFinestLevel;
 };
 
-json params_json(const SegmentationParams& p) {
-  return {{"merge_area", p.min_area},
-          {"flat_cut", p.flat_cut},
-          {"flat_cut_whole_border", p.flat_cut_whole_border},
-          {"junction_growth", p.junction_growth},
-          {"junction_window", p.junction_window},
-          {"creases", p.crease_cuts},
-          {"crease_radius", p.creases.radius},
-          {"crease_threshold", p.creases.threshold},
-          {"crease_area", p.creases.min_area},
-          {"crease_convexity", p.creases.min_convexity},
-          {"merge_caps", p.merge_collision_caps},
-          {"segments", p.segments}};
-}
-
 void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
-  o.input.persistence = 0.02;  // as `skeleton`: see docs/skeleton.md
-  add_graph_options(app, o.input);
+  add_graph_options(app, o.input, kSkeletonSimplifyPersistence);
   add_skeleton_options(app, o.skeleton);
   app.add_option("--merge-area", o.params.min_area,
                  "pieces below this fraction of their component's area merge into a neighbour")
@@ -118,120 +105,26 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
       ->check(CLI::NonNegativeNumber);
 }
 
-/// Everything one segmentation run computes.
-struct SegmentRun {
-  GraphComputation computed;
-  EnhancedSkeleton skeleton;
-  Segmentation segmentation;
-  double skeleton_seconds = 0, segment_seconds = 0, total_seconds = 0;
-
-  /// The labels asked for: K segments if --segments, else the level.
-  const std::vector<std::int32_t>& labels(int level) const {
-    return segmentation.requested_label.empty() ? segmentation.levels[level].face_label
-                                                : segmentation.requested_label;
-  }
-};
-
-SegmentRun run_segmentation(const Context& ctx, const GraphOptions& input, const SkeletonOptions& skeleton,
-                            const SegmentationParams& params) {
-  Stopwatch total;
-  SegmentRun run{compute_graph(ctx, input), {}, {}};
-  const Mesh& mesh = run.computed.mesh();
-  const ReebSimplification* simplified = run.computed.simplified ? &*run.computed.simplified : nullptr;
-  Stopwatch clock;
-  run.skeleton = compute_enhanced_skeleton(mesh, run.computed.topology, run.computed.field,
-                                           run.computed.graph, simplified, skeleton.resolved());
-  run.skeleton_seconds = log_step(ctx, "skeleton", clock);
-  Stopwatch segment_clock;
-  run.segmentation = segment_mesh(mesh, run.computed.topology, run.computed.field, run.computed.graph,
-                                  simplified, run.skeleton, params);
-  run.segment_seconds = log_step(ctx, "segment", segment_clock);
-  run.total_seconds = total.seconds();
-  return run;
-}
-
-json vec_json(Vec3 p) {
-  return json::array({p.x, p.y, p.z});
-}
-
-json hierarchy_json(const SegmentRun& run, const SegmentInputOptions& o) {
-  const Segmentation& s = run.segmentation;
-  json levels = json::array();
-  for (std::size_t l = 0; l < s.levels.size(); ++l)
-    levels.push_back({{"level", l}, {"segments", s.levels[l].segments}});
-  json segments = json::array();
-  for (std::size_t i = 0; i < s.segments.size(); ++i) {
-    const Segment& seg = s.segments[i];
-    const auto& ids = s.levels[seg.level].segments;
-    const auto label = std::find(ids.begin(), ids.end(), static_cast<std::int32_t>(i)) - ids.begin();
-    json bounds = json::array();
-    for (const std::uint32_t c : seg.constrictions) {
-      const Constriction& k = run.skeleton.constrictions[c];
-      json contour = json::array();
-      for (const Vec3& p : k.contour) contour.push_back(vec_json(p));
-      bounds.push_back({{"constriction", c},
-                        {"arc", k.arc},
-                        {"f", k.f},
-                        {"perimeter", k.perimeter},
-                        {"contour", contour}});
-    }
-    segments.push_back({{"id", i},
-                        {"level", seg.level},
-                        {"label", label},
-                        {"parent", seg.parent},
-                        {"children", seg.children},
-                        {"faces", seg.faces},
-                        {"area", seg.area},
-                        {"component", seg.component},
-                        {"core", seg.core},
-                        {"boundary_length", seg.boundary_length},
-                        {"bounding_constrictions", bounds}});
-  }
-  json junctions = json::array();
-  for (const JunctionCut& j : s.junctions) {
-    json contour = json::array();
-    for (const Vec3& p : j.contour) contour.push_back(vec_json(p));
-    junctions.push_back({{"arc", j.arc}, {"f", j.f}, {"perimeter", j.perimeter}, {"contour", contour}});
-  }
-  json out = {{"format", "reebshape.segmentation/1"},
-              {"mesh", {{"file", o.input.mesh}, {"faces", run.computed.mesh().face_count()}}},
-              {"field", run.computed.field_json},
-              {"skeleton", o.skeleton.json()},
-              {"parameters", params_json(o.params)},
-              {"raw_pieces", s.raw_pieces},
-              {"merged", {{"small", s.merged_small}, {"caps", s.merged_caps}, {"flat", s.merged_flat}}},
-              {"constrictions", run.skeleton.constrictions.size()},
-              {"junction_cuts", junctions},
-              {"levels", levels},
-              {"segments", segments},
-              {"notes", s.notes},
-              {"seconds",
-               {{"read", run.computed.prepared.read_seconds},
-                {"field", run.computed.field_seconds},
-                {"reeb", run.computed.reeb_seconds + run.computed.simplify_seconds},
-                {"skeleton", run.skeleton_seconds},
-                {"segment", run.segment_seconds},
-                {"total", run.total_seconds}}}};
-  if (!s.requested_label.empty()) {
-    std::int32_t k = 0;
-    for (const std::int32_t l : s.requested_label) k = std::max(k, l + 1);
-    out["requested_segments"] = k;
-  }
-  return out;
+PipelineRun run_segmentation(const Context& ctx, const GraphOptions& input, const SkeletonOptions& skeleton,
+                             const SegmentationParams& params) {
+  PipelineParams pipeline;
+  pipeline.skeleton = skeleton.resolved();
+  pipeline.segmentation = params;
+  return run_pipeline(ctx, input, pipeline, Stage::segmentation);
 }
 
 /// The labelled mesh with the constriction contours that bound segments at the level drawn.
-Image render_segmentation(const SegmentRun& run, const std::vector<std::int32_t>& labels,
+Image render_segmentation(const PipelineRun& run, const std::vector<std::int32_t>& labels,
                           const PictureOptions& picture) {
   RenderParams params;
   apply_picture_options(picture, params);
   params.face_labels = labels;
   params.overlay.show_hidden = false;
-  for (const Constriction& k : run.skeleton.constrictions)
+  for (const Constriction& k : run.result.skeleton->constrictions)
     params.overlay.polylines.push_back({k.contour, {230, 40, 40}, 2.0, k.closed});
-  for (const JunctionCut& j : run.segmentation.junctions)
+  for (const JunctionCut& j : run.result.segmentation->junctions)
     params.overlay.polylines.push_back({j.contour, {40, 40, 40}, 2.0, j.closed});
-  return render_mesh(run.computed.mesh(), params);
+  return render_mesh(run.mesh(), params);
 }
 
 void check_face_order(const GraphOptions& input) {
@@ -239,61 +132,24 @@ void check_face_order(const GraphOptions& input) {
     throw InputError("segment: labels index the input's faces; do not combine with repairs");
 }
 
-/// "human/12.off.gz" -> "12"; whether a path names a mesh file by its extension.
-std::string mesh_stem(const fs::path& path) {
-  fs::path p = path.filename();
-  if (p.extension() == ".gz") p = p.stem();
-  return p.stem().string();
-}
-
-bool has_mesh_extension(const fs::path& path) {
-  fs::path p = path.filename();
-  if (p.extension() == ".gz") p = p.stem();
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".off" || ext == ".obj" || ext == ".ply" || ext == ".stl";
-}
-
 /// model_id -> K from a CSV with a header naming `column` (the benchmark's nseg.csv).
 std::map<std::string, int> read_segment_counts(const std::string& path, const std::string& column) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path));
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(fmt::format("{}: empty file", path));
-  const auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::stringstream ss(l);
-    for (std::string cell; std::getline(ss, cell, ',');) {
-      while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
-      cells.push_back(cell);
-    }
-    return cells;
-  };
-  const std::vector<std::string> header = split(line);
-  const auto col = std::find(header.begin(), header.end(), column);
-  if (header.empty() || col == header.end())
-    throw InputError(fmt::format("{}:1: no column named {}", path, column));
-  const std::size_t c = static_cast<std::size_t>(col - header.begin());
+  const CsvTable table = read_csv(path);
+  if (table.rows.empty()) throw InputError(fmt::format("{}: empty file", path));
+  const std::size_t c = table.column(column);
   std::map<std::string, int> out;
-  for (std::size_t number = 2; std::getline(in, line); ++number) {
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = split(line);
+  for (std::size_t r = 1; r < table.rows.size(); ++r) {
+    const CsvRow& row = table.rows[r];
     int k = 0;
-    const char* first = c < cells.size() ? cells[c].data() : nullptr;
-    const auto [end, ec] =
-        first ? std::from_chars(first, first + cells[c].size(), k) : std::from_chars_result{};
-    if (!first || ec != std::errc() || end != first + cells[c].size() || k < 1)
+    const std::string* cell = c < row.cells.size() ? &row.cells[c] : nullptr;
+    const auto [end, ec] = cell ? std::from_chars(cell->data(), cell->data() + cell->size(), k)
+                                : std::from_chars_result{};
+    if (!cell || ec != std::errc() || end != cell->data() + cell->size() || k < 1)
       throw InputError(
-          fmt::format("{}:{}: expected a positive segment count in column {}", path, number, column));
-    out[cells[0]] = k;
+          fmt::format("{}:{}: expected a positive segment count in column {}", path, row.line, column));
+    out[row.cells[0]] = k;
   }
   return out;
-}
-
-std::size_t segment_count(const std::vector<std::int32_t>& labels) {
-  std::int32_t k = 0;
-  for (const std::int32_t l : labels) k = std::max(k, l + 1);
-  return static_cast<std::size_t>(k);
 }
 
 }  // namespace
@@ -318,12 +174,15 @@ Runner add_segment_command(CLI::App& app, const Context& ctx) {
     check_graph_options(o->input);
     check_face_order(o->input);
     if (!o->png.empty()) parse_size(o->picture.size);
-    const SegmentRun run = run_segmentation(ctx, o->input, o->skeleton, o->params);
-    const std::vector<std::int32_t>& labels = run.labels(o->level);
+    const PipelineRun run = run_segmentation(ctx, o->input, o->skeleton, o->params);
+    const Segmentation& s = *run.result.segmentation;
+    const std::vector<std::int32_t>& labels = requested_labels(s, o->level);
 
     Stopwatch write_clock;
-    if (!o->output.empty()) write_face_labels(o->output, labels);
-    if (!o->hierarchy.empty()) write_file_atomically(o->hierarchy, hierarchy_json(run, *o).dump(1) + "\n");
+    if (!o->output.empty()) write_face_labels(o->output, polygon_labels(run.mesh(), labels));
+    if (!o->hierarchy.empty())
+      write_file_atomically(o->hierarchy,
+                            json_text(segmentation_document(run.mesh(), run.source(), run.params, run.result)));
     if (!o->png.empty()) {
       const std::vector<std::uint8_t> png = encode_png(render_segmentation(run, labels, o->picture));
       write_file_atomically(o->png, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
@@ -333,14 +192,13 @@ Runner add_segment_command(CLI::App& app, const Context& ctx) {
       attributes.face_labels = labels;
       attributes.face_colors.reserve(labels.size());
       for (const std::int32_t l : labels) attributes.face_colors.push_back(label_color(l));
-      write_mesh(o->ply, run.computed.mesh(), attributes);
+      write_mesh(o->ply, run.mesh(), attributes);
     }
     log_step(ctx, "write", write_clock);
 
     if (!ctx.quiet) {
-      const Segmentation& s = run.segmentation;
       fmt::print("{}: {} raw pieces ({}, {}, {}), segments per level:", o->input.mesh, s.raw_pieces,
-                 plural(run.skeleton.constrictions.size(), "constriction", "constrictions"),
+                 plural(run.result.skeleton->constrictions.size(), "constriction", "constrictions"),
                  plural(s.junctions.size(), "junction cut", "junction cuts"),
                  plural(s.crease_patches, "crease patch", "crease patches"));
       for (std::size_t l = 0; l < s.levels.size(); ++l) fmt::print(" {}", s.levels[l].segments.size());
@@ -349,8 +207,8 @@ Runner add_segment_command(CLI::App& app, const Context& ctx) {
           s.requested_label.empty() ? fmt::format(" (level {})", o->level) : std::string(" (--segments)"));
       for (const std::string& note : s.notes) fmt::print("  note: {}\n", note);
       fmt::print("  seconds: field {:.3f}, reeb {:.3f}, skeleton {:.3f}, segment {:.3f}, total {:.3f}\n",
-                 run.computed.field_seconds, run.computed.reeb_seconds, run.skeleton_seconds,
-                 run.segment_seconds, run.total_seconds);
+                 run.result.seconds.field, run.result.seconds.reeb, run.result.seconds.skeleton,
+                 run.result.seconds.segment, run.prepared.read_seconds + run.result.seconds.total);
     }
     return 0;
   };
@@ -388,7 +246,7 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
       if (fs::is_directory(in)) {
         std::vector<fs::path> found;
         for (const auto& entry : fs::directory_iterator(in))
-          if (entry.is_regular_file() && has_mesh_extension(entry.path())) found.push_back(entry.path());
+          if (entry.is_regular_file() && is_mesh_path(entry.path())) found.push_back(entry.path());
         std::sort(found.begin(), found.end());
         files.insert(files.end(), found.begin(), found.end());
       } else if (fs::is_regular_file(in)) {
@@ -423,12 +281,13 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
             const auto it = wanted.find(stem);
             params.segments = it == wanted.end() ? 0 : it->second;
           }
-          const SegmentRun run = run_segmentation(ctx, input, o->skeleton, params);
-          const std::vector<std::int32_t>& labels = run.labels(o->level);
+          const PipelineRun run = run_segmentation(ctx, input, o->skeleton, params);
+          const std::vector<std::int32_t> labels =
+              polygon_labels(run.mesh(), requested_labels(*run.result.segmentation, o->level));
           write_face_labels(fs::path(o->output_dir) / (stem + ".seg"), labels);
           r.faces = labels.size();
           r.segments = segment_count(labels);
-          r.seconds = run.total_seconds;
+          r.seconds = run.prepared.read_seconds + run.result.seconds.total;
         } catch (const InputError& e) {
           r.error = e.what();
           r.bad_input = true;
@@ -466,8 +325,8 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx) {
                           {"meshes", files.size()},
                           {"failed", failed},
                           {"level", o->level},
-                          {"skeleton", o->skeleton.json()},
-                          {"parameters", params_json(o->params)},
+                          {"skeleton", skeleton_params_json(o->skeleton.resolved())},
+                          {"parameters", segmentation_params_json(o->params)},
                           {"segments_csv", o->segments_csv},
                           {"mean_seconds", ok ? seconds / ok : 0.0},
                           {"mean_faces", ok ? static_cast<double>(faces) / ok : 0.0},

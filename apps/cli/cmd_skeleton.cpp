@@ -14,10 +14,12 @@
 #include "graph_options.hpp"
 #include "reebshape/common/error.hpp"
 #include "reebshape/io/element_files.hpp"
+#include "reebshape/io/graph_export.hpp"
+#include "reebshape/io/json_formats.hpp"
 #include "reebshape/io/write_mesh.hpp"
-#include "reebshape/mesh/analysis.hpp"
 #include "reebshape/render/plot.hpp"
 #include "reebshape/render/render.hpp"
+#include "reebshape/skeleton/inside.hpp"
 #include "reebshape/skeleton/skeleton.hpp"
 #include "render_options.hpp"
 #include "skeleton_options.hpp"
@@ -35,98 +37,6 @@ struct SkeletonCommandOptions {
   PictureOptions picture;
 };
 
-json vec_json(Vec3 p) {
-  return json::array({p.x, p.y, p.z});
-}
-
-json polyline_json(const std::vector<Vec3>& points) {
-  json out = json::array();
-  for (const Vec3& p : points) out.push_back(vec_json(p));
-  return out;
-}
-
-json skeleton_json(const EnhancedSkeleton& sk) {
-  json nodes = json::array();
-  for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
-    const SkeletonNode& n = sk.nodes[i];
-    nodes.push_back({{"id", i},
-                     {"type", std::string(reeb_node_type_name(n.type))},
-                     {"value", n.value},
-                     {"position", vec_json(n.position)},
-                     {"vertex", n.vertex}});
-  }
-  json arcs = json::array();
-  for (std::size_t a = 0; a < sk.arcs.size(); ++a) {
-    const SkeletonArc& arc = sk.arcs[a];
-    json samples = json::array();
-    for (std::size_t i = 0; i < arc.samples.size(); ++i) {
-      const ContourSample& s = arc.samples[i];
-      const ContourMeasures& m = arc.measures[i];
-      samples.push_back({{"f", s.f},
-                         {"g",
-                          {{"perimeter", m.perimeter},
-                           {"scaled_perimeter", m.scaled_perimeter},
-                           {"curvature", m.curvature},
-                           {"area", m.enclosed_area},
-                           {"swept_area", m.swept_area}}},
-                         {"centroid", vec_json(s.centroid)},
-                         {"closed", s.closed}});
-    }
-    arcs.push_back({{"id", a},
-                    {"from", arc.from},
-                    {"to", arc.to},
-                    {"samples", samples},
-                    {"polyline", polyline_json(arc.polyline)}});
-  }
-  json constrictions = json::array();
-  for (std::size_t c = 0; c < sk.constrictions.size(); ++c) {
-    const Constriction& k = sk.constrictions[c];
-    constrictions.push_back({{"id", c},
-                             {"arc", k.arc},
-                             {"f", k.f},
-                             {"g", k.g},
-                             {"prominence", k.prominence},
-                             {"perimeter", k.perimeter},
-                             {"centroid", vec_json(k.centroid)},
-                             {"closed", k.closed},
-                             {"contour", polyline_json(k.contour)}});
-  }
-  json joints = json::array();
-  for (std::size_t j = 0; j < sk.joints.size(); ++j) {
-    const Joint& joint = sk.joints[j];
-    json e = {{"id", j}, {"position", vec_json(joint.position)}};
-    if (joint.node != kInvalid) e["node"] = joint.node;
-    if (joint.constriction != kInvalid) e["constriction"] = joint.constriction;
-    joints.push_back(e);
-  }
-  json bones = json::array();
-  for (std::size_t b = 0; b < sk.bones.size(); ++b) {
-    const Bone& bone = sk.bones[b];
-    bones.push_back({{"id", b},
-                     {"from", bone.from},
-                     {"to", bone.to},
-                     {"arc", bone.arc},
-                     {"polyline", polyline_json(bone.polyline)}});
-  }
-  return {{"nodes", nodes},
-          {"arcs", arcs},
-          {"constrictions", constrictions},
-          {"joints", joints},
-          {"bones", bones}};
-}
-
-// Skeleton points inside a closed mesh, by winding number (O(points x faces)).
-json inside_check(const Mesh& mesh, const EnhancedSkeleton& sk) {
-  std::size_t inside = 0, total = 0;
-  for (const SkeletonArc& arc : sk.arcs) {
-    for (const Vec3& p : arc.polyline) {
-      ++total;
-      inside += winding_number(mesh, p) > 0.5;
-    }
-  }
-  return {{"points", total}, {"inside", inside}};
-}
-
 Image render_skeleton(const Mesh& mesh, const EnhancedSkeleton& sk, const PictureOptions& picture) {
   RenderParams params;
   apply_picture_options(picture, params);
@@ -139,7 +49,7 @@ Image render_skeleton(const Mesh& mesh, const EnhancedSkeleton& sk, const Pictur
     params.overlay.polylines.push_back({bone.polyline, {25, 25, 60}, 3.0, false});
   }
   for (const SkeletonNode& n : sk.nodes)
-    params.overlay.points.push_back({n.position, node_color(n.type), 5.0, {}});
+    params.overlay.points.push_back({n.position, node_type_rgb(n.type), 5.0, {}});
   for (const Constriction& k : sk.constrictions)
     params.overlay.points.push_back({k.centroid, {230, 40, 40}, 5.0, {}});
   return render_mesh(mesh, params);
@@ -199,8 +109,7 @@ void write_plots(const std::filesystem::path& dir, const EnhancedSkeleton& sk, M
 
 Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
   auto o = std::make_shared<SkeletonCommandOptions>();
-  o->input.persistence = 0.02;  // the features field has many small bumps; see docs/skeleton.md
-  add_graph_options(app, o->input);
+  add_graph_options(app, o->input, kSkeletonSimplifyPersistence);
   add_skeleton_options(app, o->skeleton);
   app.add_option("-o,--output", o->output, "the skeleton as JSON (reebshape.skeleton/1)");
   app.add_option("--png", o->png, "picture: the shaded mesh with the skeleton, constrictions in red");
@@ -224,14 +133,11 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
     if (o->input.persistence && *o->input.persistence == 0 && !o->input.min_area)
       o->input.persistence.reset();
 
-    Stopwatch total;
-    GraphComputation computed = compute_graph(ctx, o->input);
-    const Mesh& mesh = computed.mesh();
-    Stopwatch clock;
-    const EnhancedSkeleton sk =
-        compute_enhanced_skeleton(mesh, computed.topology, computed.field, computed.graph,
-                                  computed.simplified ? &*computed.simplified : nullptr, params);
-    log_step(ctx, "skeleton", clock);
+    PipelineParams pipeline;
+    pipeline.skeleton = params;
+    const PipelineRun run = run_pipeline(ctx, o->input, pipeline, Stage::skeleton);
+    const Mesh& mesh = run.mesh();
+    const EnhancedSkeleton& sk = *run.result.skeleton;
 
     std::vector<std::uint8_t> png;
     if (!o->png.empty()) {
@@ -239,31 +145,16 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
       png = encode_png(render_skeleton(mesh, sk, o->picture));
       log_step(ctx, "render", render_clock);
     }
-    const ReebGraph& graph = computed.final_graph();
-    json report = {{"format", "reebshape.skeleton/1"},
-                   {"mesh",
-                    {{"file", o->input.mesh},
-                     {"vertices", mesh.vertex_count()},
-                     {"faces", mesh.face_count()},
-                     {"source_polygons", mesh.polygon_count}}},
-                   {"field", computed.field_json},
-                   {"measure", o->skeleton.measure},
-                   {"parameters", o->skeleton.json()},
-                   {"loops", graph.loop_count()},
-                   {"components", graph.component_count}};
-    if (computed.prepared.repairs) report["mesh"]["repairs"] = repair_report_json(*computed.prepared.repairs);
-    if (computed.simplified) report["simplification"] = computed.simplification;
-    report.update(skeleton_json(sk));
-    if (o->check_inside) report["inside"] = inside_check(mesh, sk);
-    report["seconds"] = {
-        {"read", computed.prepared.read_seconds}, {"topology", computed.topology_seconds},
-        {"field", computed.field_seconds},        {"reeb", computed.reeb_seconds + computed.critical_seconds},
-        {"simplify", computed.simplify_seconds},  {"contours", sk.seconds.contours},
-        {"measures", sk.seconds.measures},        {"constrictions", sk.seconds.constrictions},
-        {"embedding", sk.seconds.embedding},      {"total", total.seconds()}};
+    const ReebGraph& graph = run.result.final_graph();
+    json report = skeleton_document(mesh, run.source(), run.params, run.result);
+    InsideCount inside;
+    if (o->check_inside) {
+      inside = count_points_inside(mesh, sk);
+      report["inside"] = {{"points", inside.points}, {"inside", inside.inside}};
+    }
 
     Stopwatch write_clock;
-    if (!o->output.empty()) write_file_atomically(o->output, report.dump(1) + "\n");
+    if (!o->output.empty()) write_file_atomically(o->output, json_text(report));
     if (!o->png.empty())
       write_file_atomically(o->png, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
     if (!o->obj.empty()) write_file_atomically(o->obj, skeleton_obj(sk));
@@ -273,24 +164,22 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
         if (graph.vertex_arc[v] != kInvalid) labels[v] = static_cast<std::int32_t>(graph.vertex_arc[v]);
       write_face_labels(o->vertex_arcs, labels);
     }
-    if (!o->plot_dir.empty()) write_plots(o->plot_dir, sk, kind, computed.field.name);
+    if (!o->plot_dir.empty()) write_plots(o->plot_dir, sk, kind, run.result.field.field.name);
     log_step(ctx, "write", write_clock);
 
     if (!ctx.quiet) {
       std::size_t samples = 0;
       for (const SkeletonArc& arc : sk.arcs) samples += arc.samples.size();
       fmt::print("{}, field {}: {} ({}), {}, {} contours, {}, {} joints, {} bones\n", o->input.mesh,
-                 computed.field.name, plural(sk.nodes.size(), "node", "nodes"), node_type_summary(graph),
+                 run.result.field.field.name, plural(sk.nodes.size(), "node", "nodes"), node_type_summary(graph),
                  plural(sk.arcs.size(), "arc", "arcs"), samples,
                  plural(sk.constrictions.size(), "constriction", "constrictions"), sk.joints.size(),
                  sk.bones.size());
       if (o->check_inside)
-        fmt::print("  skeleton points inside the mesh: {} of {}\n",
-                   report["inside"]["inside"].get<std::size_t>(),
-                   report["inside"]["points"].get<std::size_t>());
+        fmt::print("  skeleton points inside the mesh: {} of {}\n", inside.inside, inside.points);
       fmt::print("  seconds: field {:.3f}, reeb {:.3f}, contours {:.3f}, measures {:.3f}, total {:.3f}\n",
-                 computed.field_seconds, computed.reeb_seconds, sk.seconds.contours, sk.seconds.measures,
-                 total.seconds());
+                 run.result.seconds.field, run.result.seconds.reeb, sk.seconds.contours, sk.seconds.measures,
+                 report["seconds"]["total"].get<double>());
     }
     return 0;
   };

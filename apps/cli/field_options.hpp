@@ -1,62 +1,31 @@
-// The scalar fields of `reebshape field`, shared by every command that computes one (field,
-// reeb): their parameter options, their computation, and the JSON of their parameters.
+// The field options shared by every command that computes one (field, reeb, skeleton, segment):
+// they fill a FieldSpec of the library (which holds every default) from the command line.
 #pragma once
 
-#include <cstdint>
-#include <span>
+#include <optional>
 #include <string>
-#include <string_view>
-#include <vector>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
-#include "context.hpp"
-#include "reebshape/fields/feature_points.hpp"
 #include "reebshape/mesh/mesh.hpp"
-#include "reebshape/mesh/topology.hpp"
+#include "reebshape/pipeline/field_spec.hpp"
 
 namespace reebshape::cli {
 
-/// The names of the computed fields, as --type (field) and --field (reeb) take them.
-const std::vector<std::string>& field_type_names();
-bool is_field_type(std::string_view name);
-
-/// The parameters of every field; each applies to the types its option's help names.
-struct FieldParameters {
-  std::string axis = "y";     ///< height
-  std::string sources = "0";  ///< geodesic, dijkstra, exact
-  double radius = 0.02;       ///< curvature-index: fraction of the bounding-box diagonal
-  bool intrinsic_delaunay = true;
-  double time_step = 1.0;           ///< heat method
-  std::size_t base_vertices = 100;  ///< integral
-  FeaturePointParams features;
+/// The options as given: the numeric ones are bound to `spec` directly, the two lists are parsed
+/// once the mesh is known.
+struct FieldOptions {
+  FieldSpec spec;
+  std::optional<std::string> axis;     ///< height: x, y, z or "a,b,c"
+  std::optional<std::string> sources;  ///< geodesic, dijkstra, exact: "i,j,..."
 };
 
 /// Registers --axis, --sources, --radius, --intrinsic-delaunay, --time-step, --base-vertices,
 /// --neighbourhood, --tolerance, --merge.
-void add_field_parameter_options(CLI::App& app, FieldParameters& parameters);
+void add_field_parameter_options(CLI::App& app, FieldOptions& options);
 
-/// A direction: x, y, z or "a,b,c". Throws InputError otherwise.
-Vec3 parse_axis(const std::string& s);
-
-struct ComputedField {
-  std::vector<double> values;  ///< per vertex
-  /// The feature points (type "features" only).
-  std::vector<std::uint32_t> feature_vertices;
-  std::vector<std::uint32_t> feature_component;
-  /// Details for a JSON report: heat_setup_seconds, feature_points, feature_point_count,
-  /// base_vertices, radius (those that apply).
-  nlohmann::json details = nlohmann::json::object();
-};
-
-/// Computes the field `type` (one of field_type_names()) as `reebshape field` does, logging the
-/// heat set-up time (-v). Throws InputError on bad parameters (axis, sources).
-ComputedField compute_field(const Context& ctx, const Mesh& mesh, const Topology& topology,
-                            const std::string& type, const FieldParameters& parameters);
-
-/// The parameters that apply to `type`, as a JSON object (e.g. {"axis": [0, 1, 0]}).
-nlohmann::json field_parameters_json(const std::string& type, const FieldParameters& parameters,
-                                     const Mesh& mesh);
+/// The spec of field `type_or_file` on `mesh`: a type of field_kind_names(), or a file of one
+/// value per vertex (read here; InputError naming the file and line when it is bad).
+FieldSpec resolve_field_spec(const std::string& type_or_file, const FieldOptions& options, const Mesh& mesh);
 
 }  // namespace reebshape::cli

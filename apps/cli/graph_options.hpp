@@ -1,67 +1,53 @@
-// The input stage shared by the commands built on a Reeb graph (reeb, skeleton): the mesh and
-// its repairs, the field (computed or read from a file), the graph and its simplification.
+// The input stage shared by the commands built on a Reeb graph (reeb, skeleton, segment,
+// segment-all): the mesh and its repairs, the field, the simplification; and the run of the
+// library's pipeline (run_pipeline) with those options, logging each step (-v).
 #pragma once
 
 #include <optional>
 #include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "context.hpp"
 #include "field_options.hpp"
 #include "mesh_options.hpp"
-#include "reebshape/fields/scalar_field.hpp"
-#include "reebshape/mesh/topology.hpp"
-#include "reebshape/reeb/reeb_graph.hpp"
-#include "reebshape/reeb/simplify.hpp"
-#include "reebshape/render/render.hpp"
+#include "reebshape/io/json_formats.hpp"
+#include "reebshape/pipeline/pipeline.hpp"
 
 namespace reebshape::cli {
 
 struct GraphOptions {
-  std::string mesh, field = "features";
-  FieldParameters parameters;
+  std::string mesh, field = std::string(field_kind_name(FieldSpec{}.kind));
+  FieldOptions parameters;
   std::optional<double> persistence, min_area;
   bool simplify_loops = false;
   RepairOptions repairs;
 };
 
 /// Registers MESH, --field and its parameters, --simplify, --min-area, --simplify-loops and the
-/// repair flags.
-void add_graph_options(CLI::App& app, GraphOptions& options);
+/// repair flags. `default_persistence`: the --simplify of this command when not given (nullopt:
+/// no simplification).
+void add_graph_options(CLI::App& app, GraphOptions& options, std::optional<double> default_persistence);
 
 /// Refuses, before any work, option combinations that cannot be honoured (--field FILE with
 /// repairs that renumber vertices).
 void check_graph_options(const GraphOptions& options);
 
-struct GraphComputation {
+/// A pipeline run from the command line: the mesh as read (and repaired), the parameters used,
+/// every stage's result.
+struct PipelineRun {
+  std::string file;  ///< the mesh's path as given
   PreparedMesh prepared;
-  Topology topology;
-  ScalarField field;
-  nlohmann::json field_json;  ///< {name, parameters, range[, feature_points]}
-  std::vector<CriticalPoint> critical;
-  ReebGraph graph;                               ///< as computed
-  std::optional<ReebSimplification> simplified;  ///< when --simplify or --min-area
-  nlohmann::json simplification;                 ///< its parameters and counts
-  double topology_seconds = 0, field_seconds = 0, critical_seconds = 0, reeb_seconds = 0,
-         simplify_seconds = 0;
+  PipelineParams params;
+  PipelineResult result;
 
   const Mesh& mesh() const { return prepared.loaded.mesh; }
-  /// The simplified graph if any, else the graph.
-  const ReebGraph& final_graph() const { return simplified ? simplified->graph : graph; }
+  MeshSource source() const;
 };
 
-/// Reads and repairs the mesh, computes or reads the field, the critical points, the Reeb graph
-/// and its simplification, logging each step (-v).
-GraphComputation compute_graph(const Context& ctx, const GraphOptions& options);
-
-/// {minima, maxima, saddles, saddle_vertices, boundary, non_manifold}.
-nlohmann::json critical_points_json(const std::vector<CriticalPoint>& points);
-
-/// The colour of a node type in pictures and DOT files.
-Color node_color(ReebNodeType type);
+/// Reads and repairs options.mesh, then runs the pipeline up to `last` with `params` (its field
+/// and simplification replaced by the options'). InputErrors of the pipeline name the file.
+PipelineRun run_pipeline(const Context& ctx, const GraphOptions& options, PipelineParams params, Stage last);
 
 /// "1 arc", "3 arcs".
 std::string plural(std::size_t n, const char* one, const char* many);

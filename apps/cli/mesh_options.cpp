@@ -36,13 +36,4 @@ PreparedMesh load_mesh(const Context& ctx, const std::string& path, const Repair
   return out;
 }
 
-nlohmann::json repair_report_json(const RepairReport& r) {
-  return {{"welded_vertices", r.welded_vertices},
-          {"dropped_degenerate_faces", r.dropped_degenerate_faces},
-          {"dropped_duplicate_faces", r.dropped_duplicate_faces},
-          {"flipped_faces", r.flipped_faces},
-          {"non_orientable_components", r.non_orientable_components},
-          {"dropped_unreferenced_vertices", r.dropped_unreferenced_vertices}};
-}
-
 }  // namespace reebshape::cli

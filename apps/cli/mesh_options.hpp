@@ -5,7 +5,6 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "context.hpp"
 #include "reebshape/io/read_mesh.hpp"
@@ -33,7 +32,5 @@ struct PreparedMesh {
   double read_seconds = 0;
 };
 PreparedMesh load_mesh(const Context& ctx, const std::string& path, const RepairOptions& repairs);
-
-nlohmann::json repair_report_json(const RepairReport& report);
 
 }  // namespace reebshape::cli

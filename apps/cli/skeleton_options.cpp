@@ -57,20 +57,4 @@ SkeletonParams SkeletonOptions::resolved() const {
   return p;
 }
 
-nlohmann::json SkeletonOptions::json() const {
-  return {{"measure", measure},
-          {"samples", params.sampling.samples_per_arc},
-          {"every_vertex", every_vertex},
-          {"curvature_radius", params.measures.curvature_radius},
-          {"curvature_points", params.measures.curvature_points},
-          {"curvature_spacing", params.measures.curvature_spacing},
-          {"smoothing", params.constrictions.smoothing},
-          {"prominence", params.constrictions.min_prominence},
-          {"end_margin", params.constrictions.end_margin},
-          {"neck_window", params.constrictions.neck_window},
-          {"girth_rise", params.constrictions.girth_rise},
-          {"perimeter_tolerance", params.constrictions.perimeter_tolerance},
-          {"suppression", params.constrictions.suppression}};
-}
-
 }  // namespace reebshape::cli

@@ -5,7 +5,6 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "reebshape/skeleton/skeleton.hpp"
 
@@ -18,8 +17,6 @@ struct SkeletonOptions {
 
   /// The parameters with the measure and --every-vertex applied (InputError on a bad --g).
   SkeletonParams resolved() const;
-  /// The parameters as JSON, for the reports.
-  nlohmann::json json() const;
 };
 
 /// Registers --g, --samples, --every-vertex, the curvature and the constriction parameters.

@@ -164,6 +164,7 @@ TEST(HeatGeodesic, IntrinsicDelaunayFixesObtuseTriangulation) {
   // Away from the source: the cutoff 0.1 is about 6 edge lengths here.
   const std::vector<std::uint32_t> sources{source};
   HeatGeodesicParams plain_params;
+  plain_params.intrinsic_delaunay = false;
   const double err_plain =
       mean_relative_error(HeatGeodesicSolver(mesh, plain_params).distance(sources), exact);
   HeatGeodesicParams idt_params;
@@ -315,6 +316,7 @@ TEST(HeatGeodesic, OneShotMatchesSolver) {
   EXPECT_EQ(heat_geodesic_distance(mesh, sources), d);
   // The ordering changes round-off only.
   HeatGeodesicParams amd;
+  amd.intrinsic_delaunay = false;  // the ordering applies to the plain operator only
   amd.geometric_ordering = false;
   const std::vector<double> d_amd = HeatGeodesicSolver(mesh, amd).distance(sources);
   for (std::size_t v = 0; v < d.size(); ++v) EXPECT_NEAR(d_amd[v], d[v], 1e-10) << v;

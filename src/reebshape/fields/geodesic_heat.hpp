@@ -18,8 +18,10 @@ struct HeatGeodesicParams {
   /// the exact distance until round-off and mesh anisotropy take over.
   double time_step_factor = 1.0;
   /// Build the operators on the intrinsic Delaunay triangulation (see intrinsic_delaunay.hpp for
-  /// when it pays off: obtuse and sliver triangles). Costs a topology and the flips at set-up.
-  bool intrinsic_delaunay = false;
+  /// when it pays off: obtuse and sliver triangles; the plain cotan Laplacian underestimates
+  /// distances there, 22 % on a sphere stretched 3x). Costs a topology and the flips at set-up.
+  /// On by default (as in the CLI since issue 3); false gives the textbook operator.
+  bool intrinsic_delaunay = true;
   /// Where the mesh has boundary edges, heat flow u = average of the Neumann solution and the
   /// Dirichlet (u = 0 on the boundary) one, as the paper recommends: Neumann alone bends
   /// the distance's level sets to meet the boundary at right angles, Dirichlet alone bends

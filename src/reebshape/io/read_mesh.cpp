@@ -127,4 +127,14 @@ LoadedMesh read_mesh(const std::filesystem::path& path) {
   return loaded;
 }
 
+bool is_mesh_path(const std::filesystem::path& path) {
+  return io_detail::mesh_extension(path).kind != io_detail::MeshKind::unknown;
+}
+
+std::string mesh_stem(const std::filesystem::path& path) {
+  std::filesystem::path p = path.filename();
+  if (io_detail::has_gz_extension(p)) p = p.stem();
+  return p.stem().string();
+}
+
 }  // namespace reebshape

@@ -24,6 +24,12 @@ struct LoadedMesh {
 /// Throws InputError ("file:line: what" or "file: byte N: what") on any malformed input.
 LoadedMesh read_mesh(const std::filesystem::path& path);
 
+/// Whether the path's extension names a mesh format read_mesh reads (.off .obj .ply .stl, each
+/// optionally .gz; any case).
+bool is_mesh_path(const std::filesystem::path& path);
+/// The file name without its mesh extensions: "human/12.off.gz" -> "12".
+std::string mesh_stem(const std::filesystem::path& path);
+
 /// The whole file in memory, gunzipped when it ends in .gz. Throws InputError if unreadable.
 std::string read_file_bytes(const std::filesystem::path& path);
 
