@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/mesh/union_find.hpp"
 
 namespace reebshape {
 namespace {
@@ -90,20 +91,6 @@ EdgeCut cut_edge(Vec3 a, Vec3 b, Vec3 c, double r2) {
     cut.t[1] = std::clamp((-B + s) / A, 0.0, 1.0);
   }
   return cut;
-}
-
-u32 find_root(std::vector<u32>& parent, u32 x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-
-void unite(std::vector<u32>& parent, u32 a, u32 b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a != b) parent[std::max(a, b)] = std::min(a, b);
 }
 
 /// Vertex ids sorted along a Morton (Z-order) curve of their positions; non-finite ones last.
@@ -375,7 +362,7 @@ CurvatureIndexSample CurvatureIndexer::query(u32 seed_vertex, u32 seed_face, Vec
       // No area (or the plane only touches the sphere): the crossings meet at no length.
       for (int j = 0; j < m; ++j) {
         ++ws.key_degree_[crossings[j].key];
-        unite(ws.keys_parent_, crossings[0].key, crossings[j].key);
+        detail::unite_lowest(ws.keys_parent_, crossings[0].key, crossings[j].key);
       }
       continue;
     }
@@ -419,7 +406,7 @@ CurvatureIndexSample CurvatureIndexer::query(u32 seed_vertex, u32 seed_face, Vec
       const u32 k0 = crossings[j].key, k1 = crossings[(j + 1) % m].key;
       ++ws.key_degree_[k0];
       ++ws.key_degree_[k1];
-      unite(ws.keys_parent_, k0, k1);
+      detail::unite_lowest(ws.keys_parent_, k0, k1);
     }
   }
 
@@ -430,7 +417,7 @@ CurvatureIndexSample CurvatureIndexer::query(u32 seed_vertex, u32 seed_face, Vec
   root_flags.assign(keys, 0);
   for (std::size_t k = 0; k < keys; ++k) {
     if (degree[k] == 0) continue;  // a slot's unused second key
-    const u32 root = find_root(ws.keys_parent_, static_cast<u32>(k));
+    const u32 root = detail::find_root(ws.keys_parent_, static_cast<u32>(k));
     if (!(root_flags[root] & 1)) {
       root_flags[root] |= 1;
       ++sample.curves;

@@ -16,6 +16,7 @@
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/fields/laplacian.hpp"
+#include "reebshape/mesh/union_find.hpp"
 
 namespace reebshape {
 namespace {
@@ -27,11 +28,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // lengths from the sources it would underflow. Scaling the source up keeps far values
 // representable; only the direction of grad u is used, so the scale is free.
 constexpr double kSourceScale = 1e200;
-
-u32 find_root(std::vector<u32>& parent, u32 x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
 
 // One Cholesky factor with its own cholmod_common, so that factors can be computed in parallel.
 class CholmodFactor {
@@ -243,21 +239,20 @@ HeatGeodesicSolver::HeatGeodesicSolver(const Mesh& mesh, const Topology& topolog
 
   // Components through used faces; the lowest vertex of each is pinned.
   std::vector<u32> parent(nv);
-  std::iota(parent.begin(), parent.end(), u32{0});
+  detail::make_sets(parent);
   std::vector<bool> on_face(nv, false);
   for (std::size_t f = 0; f < nf; ++f) {
     if (!m.face_used[f]) continue;
     const Triangle& tr = m.faces[f];
     for (int k = 0; k < 3; ++k) on_face[tr[k]] = true;
     for (int k = 1; k < 3; ++k) {
-      const u32 a = find_root(parent, tr[0]), b = find_root(parent, tr[k]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root stays the lowest id
+      detail::unite_lowest(parent, tr[0], tr[k]);  // the root stays the lowest id
     }
   }
   m.component.assign(nv, kInvalid);
   for (u32 v = 0; v < nv; ++v) {
     if (!on_face[v]) continue;
-    const u32 r = find_root(parent, v);
+    const u32 r = detail::find_root(parent, v);
     if (r == v) {
       m.component[v] = static_cast<u32>(m.pin.size());
       m.pin.push_back(v);

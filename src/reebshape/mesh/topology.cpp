@@ -7,6 +7,7 @@
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/memory.hpp"
+#include "reebshape/mesh/union_find.hpp"
 
 namespace reebshape {
 namespace {
@@ -46,22 +47,17 @@ struct FanScratch {
   std::vector<u64> items;
 };
 
-u32 local_find(std::vector<u32>& parent, u32 x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
-
 // Splits the faces around v into fans: proper faces joined across the edges at v that have
-// exactly two faces. Afterwards scratch.parent[i] (after local_find) is the smallest local index
+// exactly two faces. Afterwards scratch.parent[i] (after find_root) is the smallest local index
 // (so the lowest face id) of the fan of vertex_faces.row(v)[i]; a face with a repeated id is a
 // fan of its own. Returns the number of fans made of proper faces.
 std::size_t fans_at(u32 v, const Mesh& mesh, const Topology& topo, FanScratch& s) {
   const auto faces = topo.vertex_faces.row(v);
   const std::size_t d = faces.size();
   s.parent.resize(d);
+  detail::make_sets(s.parent);
   s.items.clear();
   for (std::size_t i = 0; i < d; ++i) {
-    s.parent[i] = static_cast<u32>(i);
     const Triangle& t = mesh.triangles[faces[i]];
     if (!is_proper(t)) continue;
     const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
@@ -74,14 +70,12 @@ std::size_t fans_at(u32 v, const Mesh& mesh, const Topology& topo, FanScratch& s
     const u32 e = static_cast<u32>(s.items[i] >> 32);
     if (e != static_cast<u32>(s.items[i + 1] >> 32)) continue;
     if (topo.edge_faces.row(e).size() != 2) continue;  // no joining across non-manifold edges
-    u32 a = local_find(s.parent, static_cast<u32>(s.items[i]));
-    u32 b = local_find(s.parent, static_cast<u32>(s.items[i + 1]));
-    if (a > b) std::swap(a, b);
-    s.parent[b] = a;  // the smaller index is the root: fan label = lowest face
+    // The smaller index is the root: fan label = lowest face.
+    detail::unite_lowest(s.parent, static_cast<u32>(s.items[i]), static_cast<u32>(s.items[i + 1]));
   }
   std::size_t fans = 0;
   for (std::size_t i = 0; i < d; ++i)
-    if (local_find(s.parent, static_cast<u32>(i)) == i && is_proper(mesh.triangles[faces[i]])) ++fans;
+    if (detail::find_root(s.parent, static_cast<u32>(i)) == i && is_proper(mesh.triangles[faces[i]])) ++fans;
   return fans;
 }
 
@@ -92,8 +86,8 @@ bool single_fan(u32 v, const Mesh& mesh, const Topology& topo, std::vector<u32>&
   const auto faces = topo.vertex_faces.row(v);
   const std::size_t d = faces.size();
   parent.resize(d);
+  detail::make_sets(parent);
   std::size_t fans = 0;
-  for (std::size_t i = 0; i < d; ++i) parent[i] = static_cast<u32>(i);
   for (std::size_t i = 0; i < d; ++i) {
     const u32 f = faces[i];
     const Triangle& t = mesh.triangles[f];
@@ -104,8 +98,7 @@ bool single_fan(u32 v, const Mesh& mesh, const Topology& topo, std::vector<u32>&
       const u32 h = topo.half_edge_twin[3 * f + side];
       if (h == kInvalid || h / 3 < f) continue;  // each shared edge once, from its lower face
       const u32 j = static_cast<u32>(std::lower_bound(faces.begin(), faces.end(), h / 3) - faces.begin());
-      const u32 a = local_find(parent, static_cast<u32>(i)), b = local_find(parent, j);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b), --fans;
+      if (detail::unite_lowest(parent, static_cast<u32>(i), j)) --fans;
     }
   }
   return fans <= 1;  // zero: only faces with a repeated id, an empty link
@@ -233,18 +226,12 @@ void build_vertex_vertices(const Mesh& mesh, Topology& topo, Scratch& scratch) {
 
 void build_components(const Mesh& mesh, Topology& topo, Scratch& scratch) {
   const std::size_t nv = mesh.vertex_count(), nf = mesh.face_count();
-  // Union-find over vertices (path halving, the larger root under the smaller one).
+  // Union-find over vertices (in the shared scratch buffer).
   const std::span<u32> parent = scratch.first();
-  for (u32 v = 0; v < nv; ++v) parent[v] = v;
-  const auto find = [&](u32 x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  const auto unite = [&](u32 a, u32 b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  };
-  for (const Triangle& t : mesh.triangles) unite(t[0], t[1]), unite(t[0], t[2]);
+  detail::make_sets(parent);
+  const auto find = [&](u32 x) { return detail::find_root(parent, x); };
+  for (const Triangle& t : mesh.triangles)
+    detail::unite_lowest(parent, t[0], t[1]), detail::unite_lowest(parent, t[0], t[2]);
   // Components are numbered in the order of their lowest face.
   const std::span<u32> label = scratch.second();
   std::fill(label.begin(), label.end(), kInvalid);
@@ -316,7 +303,7 @@ void build_boundary_loops(const Mesh& mesh, Topology& topo, FanScratch& scratch,
       const u32 x = first[i];
       const u32 f = topo.edge_faces.row(topo.boundary_edges[x / 2])[0];
       const u32 local = static_cast<u32>(std::lower_bound(faces.begin(), faces.end(), f) - faces.begin());
-      const u32 fan = local_find(scratch.parent, local);
+      const u32 fan = detail::find_root(scratch.parent, local);
       seq.push_back(u64{fan} << 33 | u64{x & 1} << 32 | x);
     }
     std::sort(seq.begin(), seq.end());

@@ -10,6 +10,7 @@
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/submesh.hpp"
+#include "reebshape/mesh/union_find.hpp"
 
 namespace reebshape {
 namespace {
@@ -65,11 +66,7 @@ Mesh unpinch(const Mesh& mesh, const std::vector<bool>& split, std::vector<u32>&
   const Topology topo = compute_topology(mesh);
   const std::size_t nf = mesh.face_count();
   std::vector<u32> parent(3 * nf);  // union-find over corners 3 * face + k
-  for (u32 c = 0; c < parent.size(); ++c) parent[c] = c;
-  auto find = [&](u32 x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  detail::make_sets(parent);
   auto corner_of = [&](u32 f, u32 v) {
     const Triangle& t = mesh.triangles[f];
     return 3 * f + (t[0] == v ? 0 : t[1] == v ? 1 : 2);
@@ -80,7 +77,7 @@ Mesh unpinch(const Mesh& mesh, const std::vector<bool>& split, std::vector<u32>&
     if (twin == kInvalid || twin < h) continue;
     const Triangle& t = mesh.triangles[h / 3];
     for (const u32 v : {t[h % 3], t[(h % 3 + 1) % 3]})
-      parent[find(corner_of(h / 3, v))] = find(corner_of(twin / 3, v));
+      detail::unite_lowest(parent, corner_of(h / 3, v), corner_of(twin / 3, v));
   }
   Mesh out;
   out.triangles = mesh.triangles;
@@ -93,7 +90,7 @@ Mesh unpinch(const Mesh& mesh, const std::vector<bool>& split, std::vector<u32>&
     u32 single = kInvalid;
     for (const u32 f : faces) {  // ascending: copies numbered by their lowest face
       const u32 c = corner_of(f, v);
-      const u32 root = split[v] ? find(c) : 0;
+      const u32 root = split[v] ? detail::find_root(parent, c) : 0;
       u32& id = split[v] ? root_vertex[root] : single;
       if (id == kInvalid) {
         id = static_cast<u32>(out.positions.size());

@@ -77,27 +77,17 @@ class ContourSets {
  public:
   std::uint32_t make(std::uint32_t arc, std::int64_t chi) {
     edge_.push_back(kInvalid);
-    parent_.push_back(static_cast<std::uint32_t>(parent_.size()));
-    size_.push_back(1);
     arc_.push_back(arc);
     chi_.push_back(chi);
-    return parent_.back();
+    return sets_.add();
   }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
+  std::uint32_t find(std::uint32_t x) { return sets_.find(x); }
   /// Unites two roots; returns the new root (chi is summed).
   std::uint32_t unite_roots(std::uint32_t a, std::uint32_t b) {
     if (a == b) return a;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-    chi_[a] += chi_[b];
-    return a;
+    const std::uint32_t root = sets_.unite_roots(a, b);
+    chi_[root] += chi_[root == a ? b : a];
+    return root;
   }
   std::uint32_t& arc(std::uint32_t root) { return arc_[root]; }
   /// An edge crossing the contour: an upper edge of the last vertex that touched it, which
@@ -106,7 +96,8 @@ class ContourSets {
   std::int64_t& chi(std::uint32_t root) { return chi_[root]; }
 
  private:
-  std::vector<std::uint32_t> parent_, size_, arc_, edge_;
+  detail::UnionFind sets_;
+  std::vector<std::uint32_t> arc_, edge_;
   std::vector<std::int64_t> chi_;
 };
 
@@ -160,15 +151,8 @@ struct Sweep {
     return std::min(ra, rb) <= r && r < std::max(ra, rb);
   }
 
-  std::uint32_t group_find(std::uint32_t x) {
-    while (group_parent[x] != x) x = group_parent[x] = group_parent[group_parent[x]];
-    return x;
-  }
-
-  std::uint32_t upper_find(std::uint32_t x) {
-    while (upper_parent[x] != x) x = upper_parent[x] = upper_parent[upper_parent[x]];
-    return x;
-  }
+  std::uint32_t group_find(std::uint32_t x) { return detail::find_root(group_parent, x); }
+  std::uint32_t upper_find(std::uint32_t x) { return detail::find_root(upper_parent, x); }
 
   std::uint32_t new_node(std::uint32_t v) {
     g.nodes.push_back({v, field.values[v], ReebNodeType::minimum});
@@ -409,11 +393,7 @@ struct Sweep {
           ++t_max;
         } else if (!x_low && !y_low) {
           ++t_min;
-          const std::uint32_t a = upper_find(local[ex]), b = upper_find(local[ey]);
-          if (a != b) {
-            upper_parent[b] = a;
-            --upper_groups;
-          }
+          if (detail::unite_lowest(upper_parent, local[ex], local[ey])) --upper_groups;
         }
       }
 
@@ -679,11 +659,7 @@ std::vector<CriticalPoint> find_critical_points(const Mesh& mesh, const Topology
     const auto neighbours = topology.vertex_vertices.row(v);
     if (neighbours.empty()) continue;
     parent.resize(neighbours.size());
-    for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<std::uint32_t>(i);
-    auto find = [&](std::uint32_t x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
+    detail::make_sets(parent);
     auto index_of = [&](std::uint32_t u) {
       return static_cast<std::uint32_t>(std::lower_bound(neighbours.begin(), neighbours.end(), u) -
                                         neighbours.begin());
@@ -701,11 +677,7 @@ std::vector<CriticalPoint> find_critical_points(const Mesh& mesh, const Topology
       const std::uint32_t ix = index_of(x), iy = index_of(y);
       in_face[ix] = in_face[iy] = 1;
       if (xl != yl) continue;
-      const std::uint32_t a = find(ix), b = find(iy);
-      if (a != b) {
-        parent[b] = a;
-        ++(xl ? merges_low : merges_up);
-      }
+      if (detail::unite_lowest(parent, ix, iy)) ++(xl ? merges_low : merges_up);
     }
     CriticalPoint p;
     p.vertex = static_cast<std::uint32_t>(v);

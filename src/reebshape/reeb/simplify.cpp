@@ -9,6 +9,7 @@
 #include <queue>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/mesh/union_find.hpp"
 #include "reebshape/reeb/graph_build.hpp"
 
 namespace reebshape {
@@ -22,10 +23,7 @@ struct WorkGraph {
   std::vector<double> area;
   std::vector<std::uint32_t> forward;  // per arc: the arc it was absorbed into (itself if alive)
 
-  std::uint32_t find(std::uint32_t a) {
-    while (forward[a] != a) a = forward[a] = forward[forward[a]];
-    return a;
-  }
+  std::uint32_t find(std::uint32_t a) { return detail::find_root(forward, a); }
   static void erase(std::vector<std::uint32_t>& list, std::uint32_t a) {
     list.erase(std::find(list.begin(), list.end(), a));
   }

@@ -14,6 +14,7 @@
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/analysis.hpp"
+#include "reebshape/mesh/union_find.hpp"
 #include "reebshape/reeb/level_cut.hpp"
 
 namespace reebshape {
@@ -47,14 +48,11 @@ struct Region {
 class RegionGraph {
  public:
   explicit RegionGraph(std::vector<Region> regions) : regions_(std::move(regions)), owner_(regions_.size()) {
-    std::iota(owner_.begin(), owner_.end(), u32{0});
+    detail::make_sets(owner_);
   }
   std::size_t size() const { return regions_.size(); }
   const Region& operator[](u32 r) const { return regions_[r]; }
-  u32 find(u32 r) {
-    while (owner_[r] != r) r = owner_[r] = owner_[owner_[r]];
-    return r;
-  }
+  u32 find(u32 r) { return detail::find_root(owner_, r); }
   /// The neighbour sharing the longest boundary with `r` (kInvalid when it has none). Borders
   /// that are mostly constriction contour count only when there is no other: a cut at a
   /// constriction is the one a person draws, so a small piece goes across a node cut instead.
@@ -468,17 +466,11 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     if (rg[r].alive) alive.push_back(r);
 
   std::vector<u32> part_of(rg.size());
-  std::iota(part_of.begin(), part_of.end(), u32{0});
-  const auto find_part = [&](u32 x) {
-    while (part_of[x] != x) x = part_of[x] = part_of[part_of[x]];
-    return x;
-  };
+  detail::make_sets(part_of);
+  const auto find_part = [&](u32 x) { return detail::find_root(part_of, x); };
   for (const u32 r : alive)
     for (const auto& [n, b] : rg[r].borders)
-      if (b.constriction + b.crease_across_arc > 0.5 * b.length) {
-        const u32 a = find_part(r), c = find_part(n);
-        if (a != c) part_of[std::max(a, c)] = std::min(a, c);
-      }
+      if (b.constriction + b.crease_across_arc > 0.5 * b.length) detail::unite_lowest(part_of, r, n);
   // Part adjacency, areas, tips.
   std::map<u32, double> part_area;
   std::map<u32, bool> part_tip;
@@ -626,8 +618,6 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
 
   // K segments: the finest level merged down, smallest segment first.
   if (params.segments > 0) {
-    std::vector<u32> owner(rg.size());
-    std::iota(owner.begin(), owner.end(), u32{0});
     std::size_t count = alive.size();
     using Item = std::pair<double, u32>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
