@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/mesh/normals.hpp"
 #include "reebshape/mesh/union_find.hpp"
 
 namespace reebshape {
@@ -143,7 +144,8 @@ VertexCurvatures vertex_curvatures(const Mesh& mesh, const Topology& topology) {
   out.mixed_area.assign(nv, 0.0);
   out.gaussian.assign(nv, 0.0);
   out.mean.assign(nv, 0.0);
-  out.normal.assign(nv, Vec3{});
+  // The same faces as below weigh in (usable, not slivers).
+  out.normal = vertex_normal_sums(mesh, {.sliver = kDegenerate});
   out.boundary.assign(nv, 0);
   std::vector<double> angle_sum(nv, 0.0);
   std::vector<Vec3> laplacian(nv, Vec3{});
@@ -164,7 +166,6 @@ VertexCurvatures vertex_curvatures(const Mesh& mesh, const Topology& topology) {
     for (int i = 0; i < 3; ++i)
       longest2 = std::max(longest2, dot(p[(i + 1) % 3] - p[i], p[(i + 1) % 3] - p[i]));
     if (!(area2 > kDegenerate * longest2) || !std::isfinite(area2)) continue;  // no area, no weight
-    for (int i = 0; i < 3; ++i) out.normal[t[i]] += cr;
 
     // cot at corner i = (a·b) / |a × b|, with a, b the sides leaving the corner.
     std::array<double, 3> cot{}, side2{};  // side2[i] = squared length of the side opposite i

@@ -12,6 +12,7 @@
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/analysis.hpp"
+#include "reebshape/mesh/normals.hpp"
 #include "reebshape/mesh/vec3.hpp"
 
 namespace reebshape {
@@ -110,14 +111,10 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
     edge_tensor[e] = {w * d.x * d.x, w * d.x * d.y, w * d.x * d.z,
                       w * d.y * d.y, w * d.y * d.z, w * d.z * d.z};
   });
-  // Unit vertex normals (area-weighted face normals).
-  std::vector<Vec3> normal(mesh.vertex_count(), Vec3{0, 0, 0});
-  for (std::size_t f = 0; f < nf; ++f) {
-    const Vec3 n = cross(corner(mesh, f, 1) - corner(mesh, f, 0), corner(mesh, f, 2) - corner(mesh, f, 0)) *
-                   sign[topology.face_component[f]];
-    if (!std::isfinite(norm(n))) continue;
-    for (const u32 v : mesh.triangles[f]) normal[v] = normal[v] + n;
-  }
+  // Vertex normals (area-weighted, each closed component turned outward), unit length at use.
+  std::vector<double> face_sign(nf);
+  for (std::size_t f = 0; f < nf; ++f) face_sign[f] = sign[topology.face_component[f]];
+  const std::vector<Vec3> normal = vertex_normal_sums(mesh, {.face_sign = face_sign});
 
   // Per vertex (half as many balls as faces; a face takes the mean of its corners), a walk over
   // the faces whose edges reach into the ball (the surface piece around the vertex, not faces of

@@ -7,6 +7,7 @@
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/analysis.hpp"
+#include "reebshape/mesh/normals.hpp"
 
 namespace reebshape {
 
@@ -37,17 +38,6 @@ void smooth_polyline(std::vector<Vec3>& points, int iterations) {
       next[i] = 0.5 * points[i] + 0.25 * (points[i - 1] + points[i + 1]);
     points.swap(next);
   }
-}
-
-// Area-weighted normal of the faces around v (their winding decides the side).
-Vec3 vertex_normal(const Mesh& mesh, const Topology& topology, std::uint32_t v) {
-  Vec3 n{};
-  for (std::uint32_t f : topology.vertex_faces.row(v)) {
-    const Triangle& t = mesh.triangles[f];
-    if (!is_proper(t)) continue;
-    n += cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
-  }
-  return norm(n) > 0 ? normalized(n) : n;
 }
 
 bool closed_orientable(const Topology& topology) {
@@ -96,6 +86,7 @@ EnhancedSkeleton compute_enhanced_skeleton(const Mesh& mesh, const Topology& top
                    count[n] > 0 ? sum[n] / count[n] : mesh.positions[rn.vertex]};
   }
   if (params.keep_nodes_inside && closed_orientable(topology)) {
+    std::vector<Vec3> normals;  // area-weighted (the winding decides the side), at the first use
     for (std::size_t n = 0; n < sk.nodes.size(); ++n) {
       SkeletonNode& node = sk.nodes[n];
       if (std::abs(winding_number(mesh, node.position)) >= 0.5) continue;
@@ -107,7 +98,8 @@ EnhancedSkeleton compute_enhanced_skeleton(const Mesh& mesh, const Topology& top
         if (target.arcs[a].upper == n) radius = std::max(radius, samples[a].back().perimeter);
       }
       radius /= 2 * std::numbers::pi;
-      const Vec3 normal = vertex_normal(mesh, topology, node.vertex);
+      if (normals.empty()) normals = vertex_normals(mesh);
+      const Vec3 normal = normals[node.vertex];
       const Vec3 origin = mesh.positions[node.vertex];
       bool moved = false;
       for (double t : {0.25, 0.5, 1.0}) {
