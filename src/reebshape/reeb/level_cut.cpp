@@ -296,11 +296,9 @@ std::vector<ReebChart> extract_reeb_charts(const Mesh& mesh, const Topology& top
   const ReebGraph swept = compute_reeb_graph(mesh, topology, field, params, &answers);
   if (answers.size() != queries.size())
     throw Error("extract_reeb_charts: compute_reeb_graph did not answer every query");
-  // The sweep's arcs are `graph`'s only if both come from the same inputs; catch the plain mistakes.
-  if (arc_map.empty() ? swept.arcs.size() != n_arcs : arc_map.size() != swept.arcs.size())
-    throw Error(fmt::format(
-        "extract_reeb_charts: the graph ({} arcs) does not come from this mesh and field ({} arcs){}", n_arcs,
-        swept.arcs.size(), arc_map.empty() ? "; pass arc_map for a simplified graph" : " for arc_map"));
+  // The sweep's arcs are `graph`'s only if both come from the same inputs (a simplified graph
+  // needs its arc_map).
+  check_same_sweep(graph, swept, arc_map, "extract_reeb_charts");
 
   // Group the refined faces by arc (counting sort: refined face order within each chart).
   std::vector<u32> face_arc(queried.size());

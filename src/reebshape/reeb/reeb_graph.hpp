@@ -135,4 +135,12 @@ struct CriticalPoint {
 std::vector<CriticalPoint> find_critical_points(const Mesh& mesh, const Topology& topology,
                                                 const ScalarField& field);
 
+/// The check of a re-sweep (a stage that reruns compute_reeb_graph to answer its own queries):
+/// throws Error("<who>: the graph does not come from this mesh and field: ...") unless `swept`
+/// is `graph` — same nodes (vertex, type), arcs and augmentation (vertex_arc, face_arc) — or, when
+/// `arc_map` is given (graph is a simplification of swept), unless every vertex and face of swept's
+/// arcs maps to graph's arc of that vertex or face. O(vertices + faces).
+void check_same_sweep(const ReebGraph& graph, const ReebGraph& swept, std::span<const std::uint32_t> arc_map,
+                      std::string_view who);
+
 }  // namespace reebshape

@@ -86,9 +86,7 @@ std::vector<std::vector<ContourSample>> sample(const Mesh& mesh, const Topology&
   rp.arc_levels = queries;
   std::vector<ContourSeed> seeds;
   const ReebGraph again = compute_reeb_graph(mesh, topology, field, rp, nullptr, &seeds);
-  if (again.arcs.size() != original.arcs.size()) {
-    throw Error("sample_arc_contours: the graph does not come from compute_reeb_graph on these inputs");
-  }
+  check_same_sweep(original, again, {}, "sample_arc_contours");
   // Traced in parallel (each contour is independent), then appended in query order, which is
   // increasing f per arc.
   std::vector<ContourSample> traced(queries.size());
