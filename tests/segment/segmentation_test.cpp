@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
+#include "reebshape/common/error.hpp"
 #include "reebshape/fields/feature_points.hpp"
 #include "reebshape/fields/geodesic_heat.hpp"
 #include "reebshape/fields/height.hpp"
@@ -184,6 +186,59 @@ TEST(Segmentation, SegmentsAskedForAndComponents) {
     const std::int32_t k = r.segmentation.requested_label[t];
     if (in[k] < 0) in[k] = components[t];
     EXPECT_EQ(in[k], components[t]);
+  }
+}
+
+// Rule 2 (small pieces merge) compares each piece with its own component's area. A speck far
+// smaller than any piece of the hand, as a second component, must not stop the hand's small
+// pieces from merging: the hand is segmented as if alone. (The heap was ordered by absolute area
+// and stopped at the first piece above its own threshold, the speck: 25 of the 81 merged.)
+TEST(Segmentation, SmallPiecesMergeBesideASmallComponent) {
+  const Mesh hand = make_capsule_hand(0.05);
+  Vec3 lo = hand.positions[0], hi = lo;
+  for (const Vec3& p : hand.positions)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  // Inside the hand's bounding box (the same scale for every stage), at a corner it leaves empty.
+  Mesh speck = make_sphere(1);
+  for (Vec3& p : speck.positions) p = lo + 0.03 * (hi - lo) + 0.005 * p;
+  const Mesh both = merge_meshes({hand, speck});
+  const auto height = [](const Mesh& m) {
+    return make_scalar_field("height", height_field(m, {0.0003, 0.0002, 1}));
+  };
+  const SegmentedShape alone = segment(hand, height(hand), 0.02);
+  const SegmentedShape with = segment(both, height(both), 0.02);
+  expect_valid_hierarchy(both, with.segmentation);
+  ASSERT_GT(alone.segmentation.merged_small, 0u);
+  EXPECT_EQ(with.segmentation.merged_small, alone.segmentation.merged_small);
+  // The hand's faces come first in `both`: the same partition of them at every level.
+  for (int l = 0; l < 4; ++l) {
+    const auto& a = alone.segmentation.levels[l].face_label;
+    const auto& b = with.segmentation.levels[l].face_label;
+    std::map<std::int32_t, std::int32_t> to;
+    for (std::size_t t = 0; t < hand.face_count(); ++t) {
+      const auto [it, inserted] = to.try_emplace(a[t], b[t]);
+      ASSERT_EQ(it->second, b[t]) << "level " << l << " face " << t;
+    }
+    EXPECT_EQ(std::set<std::int32_t>(b.begin(), b.begin() + hand.face_count()).size(), to.size());
+  }
+}
+
+// Every face repeats a vertex id (an OFF whose faces are all "3 0 0 0"): the graph has no arc,
+// and segmentation says so as bad input instead of reading a missing arc.
+TEST(Segmentation, NoUsableFaceIsAnInputError) {
+  Mesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh.triangles = {{0, 0, 0}, {0, 0, 0}, {2, 2, 2}};
+  const ScalarField f = make_scalar_field("height", height_field(mesh, {0.0003, 0.0002, 1}));
+  const Topology topology = compute_topology(mesh);
+  const ReebGraph graph = compute_reeb_graph(mesh, topology, f);
+  ASSERT_TRUE(graph.arcs.empty()) << graph.arcs.size() << " arcs, " << graph.nodes.size() << " nodes";
+  const EnhancedSkeleton sk = compute_enhanced_skeleton(mesh, topology, f, graph, nullptr);
+  try {
+    segment_mesh(mesh, topology, f, graph, nullptr, sk, {});
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no arc"), std::string::npos) << e.what();
   }
 }
 

@@ -265,6 +265,11 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
   if (field.size() != mesh.vertex_count() || graph.face_arc.size() != mesh.face_count())
     throw Error("segment_mesh: the field or the graph does not fit the mesh");
   if (sk.arcs.size() != fg.arcs.size()) throw Error("segment_mesh: the skeleton was not built on this graph");
+  // No arc: no face of the mesh spans two values of f (e.g. every face repeats a vertex id).
+  if (fg.arcs.empty())
+    throw InputError(
+        "segment_mesh: the Reeb graph has no arc (no face with three distinct vertices "
+        "spans two values of f): nothing to segment");
   const std::size_t nf = mesh.face_count();
 
   // Constriction levels per arc, sorted; constriction k of an arc separates its bands k and k+1.
@@ -402,22 +407,29 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
       }
     }
   }
-  // Rule 2: small pieces, smallest first, go to their longest-boundary neighbour.
+  // Rule 2: small pieces, smallest first, go to their longest-boundary neighbour. "Small" is
+  // relative to the piece's own component, so the heap is ordered by that share: ordered by
+  // absolute area, a small component's pieces (above its own threshold) would stop the loop
+  // before the small pieces of a larger component.
   {
+    const auto share = [&](u32 r) {
+      const double total = component_area[rg[r].component];
+      return total > 0 ? rg[r].area / total : std::numeric_limits<double>::infinity();
+    };
     using Item = std::pair<double, u32>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
     for (u32 r = 0; r < rg.size(); ++r)
-      if (rg[r].alive) heap.push({rg[r].area, r});
+      if (rg[r].alive) heap.push({share(r), r});
     while (!heap.empty()) {
-      const auto [area, r] = heap.top();
+      const auto [key, r] = heap.top();
       heap.pop();
-      if (!rg[r].alive || area != rg[r].area) continue;  // stale
-      if (rg[r].area >= params.min_area * component_area[rg[r].component]) break;
+      if (!rg[r].alive || key != share(r)) continue;  // stale
+      if (key >= params.min_area) break;              // every piece left is as large or larger
       const u32 into = rg.longest_border(r);
       if (into == kInvalid) continue;
       rg.merge(r, into);
       ++out.merged_small;
-      heap.push({rg[into].area, into});
+      heap.push({share(into), into});
     }
   }
 

@@ -103,7 +103,8 @@ struct Segmentation {
 /// (cut_at_levels), each refined face gets its arc (the contour through its barycentre) and its
 /// band between the arc's constrictions, and each input face the piece holding most of its area.
 /// O(n log n) plus the refinement; no mesh is ever left unlabelled (faces with a repeated vertex
-/// id take a neighbour's label, or 0).
+/// id take a neighbour's label, or 0). Throws InputError when the graph has no arc (no face with
+/// three distinct vertices: nothing to cut), Error when the inputs do not belong together.
 Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const ScalarField& field,
                           const ReebGraph& graph, const ReebSimplification* simplified,
                           const EnhancedSkeleton& sk, const SegmentationParams& params = {});
