@@ -54,7 +54,7 @@ TEST(Gzip, EveryFormatReadsTransparently) {
   stl += std::string("\x01\x00\x00\x00", 4);
   stl += std::string(50, '\0');
   write_file(dir / "b.STL.GZ", gzip(stl));
-  EXPECT_EQ(read_mesh(dir / "b.STL.GZ").format, MeshFormat::StlBinary);
+  EXPECT_EQ(read_mesh(dir / "b.STL.GZ").format, MeshFormat::stl_binary);
 }
 
 TEST(Gzip, ConcatenatedMembersFormOneFile) {

@@ -101,7 +101,7 @@ TEST(OffReader, ReadMeshChoosesTheReaderByExtension) {
   TempDir dir;
   write_file(dir / "sq.OFF", square);
   const LoadedMesh loaded = read_mesh(dir / "sq.OFF");
-  EXPECT_EQ(loaded.format, MeshFormat::Off);
+  EXPECT_EQ(loaded.format, MeshFormat::off);
   EXPECT_FALSE(loaded.gzip);
   EXPECT_EQ(format_name(loaded.format), "off");
   EXPECT_EQ(loaded.mesh.face_count(), 2u);

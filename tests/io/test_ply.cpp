@@ -18,9 +18,9 @@ std::string ascii_square() {
 }
 
 TEST(PlyReader, Ascii) {
-  MeshFormat format = MeshFormat::Off;
+  MeshFormat format = MeshFormat::off;
   const Mesh m = parse_ply(ascii_square(), "a.ply", &format);
-  EXPECT_EQ(format, MeshFormat::PlyAscii);
+  EXPECT_EQ(format, MeshFormat::ply_ascii);
   EXPECT_EQ(m.positions, square_positions);
   EXPECT_EQ(m.triangles, tris({{0, 1, 2}, {0, 2, 3}}));
   EXPECT_EQ(m.polygon_count, 2u);
@@ -101,10 +101,10 @@ void check_binary(const char* count_type, const char* index_type, const char* co
     for (const bool extras : {false, true}) {
       SCOPED_TRACE(std::string(big ? "big" : "little") + " endian, " + count_type + " " + index_type + " " +
                    coord_type + (extras ? " with extra properties" : ""));
-      MeshFormat format = MeshFormat::Off;
+      MeshFormat format = MeshFormat::off;
       const Mesh m = parse_ply(binary_square<C, I, X>(big, count_type, index_type, coord_type, extras),
                                "b.ply", &format);
-      EXPECT_EQ(format, big ? MeshFormat::PlyBinaryBigEndian : MeshFormat::PlyBinaryLittleEndian);
+      EXPECT_EQ(format, big ? MeshFormat::ply_binary_big_endian : MeshFormat::ply_binary_little_endian);
       EXPECT_EQ(m.positions, square_as<X>());
       EXPECT_EQ(m.triangles, tris({{0, 1, 2}, {0, 2, 3}}));
     }
@@ -185,10 +185,10 @@ TEST(PlyReader, ReadMeshReportsTheEncoding) {
   write_file(dir / "a.ply", ascii_square());
   write_file(dir / "b.ply",
              binary_square<std::uint8_t, std::int32_t, float>(true, "uchar", "int", "float", false));
-  EXPECT_EQ(read_mesh(dir / "a.ply").format, MeshFormat::PlyAscii);
-  EXPECT_EQ(read_mesh(dir / "b.ply").format, MeshFormat::PlyBinaryBigEndian);
-  EXPECT_EQ(format_name(MeshFormat::PlyBinaryBigEndian), "ply-binary-be");
-  EXPECT_EQ(format_name(MeshFormat::PlyBinaryLittleEndian), "ply-binary-le");
+  EXPECT_EQ(read_mesh(dir / "a.ply").format, MeshFormat::ply_ascii);
+  EXPECT_EQ(read_mesh(dir / "b.ply").format, MeshFormat::ply_binary_big_endian);
+  EXPECT_EQ(format_name(MeshFormat::ply_binary_big_endian), "ply-binary-be");
+  EXPECT_EQ(format_name(MeshFormat::ply_binary_little_endian), "ply-binary-le");
 }
 
 // ---- malformed input ---------------------------------------------------------------------

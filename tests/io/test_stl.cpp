@@ -58,23 +58,23 @@ void expect_welded_square(const Mesh& m) {
 }
 
 TEST(StlReader, AsciiIsWelded) {
-  MeshFormat format = MeshFormat::Off;
+  MeshFormat format = MeshFormat::off;
   const Mesh m = parse_stl(ascii_stl(square), "a.stl", &format);
-  EXPECT_EQ(format, MeshFormat::StlAscii);
+  EXPECT_EQ(format, MeshFormat::stl_ascii);
   expect_welded_square(m);
 }
 
 TEST(StlReader, BinaryIsWelded) {
-  MeshFormat format = MeshFormat::Off;
+  MeshFormat format = MeshFormat::off;
   const Mesh m = parse_stl(binary_stl(square), "b.stl", &format);
-  EXPECT_EQ(format, MeshFormat::StlBinary);
+  EXPECT_EQ(format, MeshFormat::stl_binary);
   expect_welded_square(m);
 }
 
 TEST(StlReader, BinaryStartingWithSolid) {
-  MeshFormat format = MeshFormat::Off;
+  MeshFormat format = MeshFormat::off;
   const Mesh m = parse_stl(binary_stl(square, "solid exported by a careless tool"), "s.stl", &format);
-  EXPECT_EQ(format, MeshFormat::StlBinary);
+  EXPECT_EQ(format, MeshFormat::stl_binary);
   expect_welded_square(m);
 }
 
@@ -138,10 +138,10 @@ TEST(StlReader, ReadMesh) {
   TempDir dir;
   write_file(dir / "a.stl", ascii_stl(square));
   write_file(dir / "b.STL", binary_stl(square));
-  EXPECT_EQ(read_mesh(dir / "a.stl").format, MeshFormat::StlAscii);
-  EXPECT_EQ(read_mesh(dir / "b.STL").format, MeshFormat::StlBinary);
-  EXPECT_EQ(format_name(MeshFormat::StlAscii), "stl-ascii");
-  EXPECT_EQ(format_name(MeshFormat::StlBinary), "stl-binary");
+  EXPECT_EQ(read_mesh(dir / "a.stl").format, MeshFormat::stl_ascii);
+  EXPECT_EQ(read_mesh(dir / "b.STL").format, MeshFormat::stl_binary);
+  EXPECT_EQ(format_name(MeshFormat::stl_ascii), "stl-ascii");
+  EXPECT_EQ(format_name(MeshFormat::stl_binary), "stl-binary");
 }
 
 // ---- malformed input ---------------------------------------------------------------------

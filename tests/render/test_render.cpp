@@ -124,7 +124,7 @@ int count_pixels(const Image& img, Pred pred) {
   return n;
 }
 
-RenderParams small(View view = View::Front, int w = 160, int h = 120) {
+RenderParams small(View view = View::front, int w = 160, int h = 120) {
   RenderParams p;
   p.view = view;
   p.width = w;
@@ -133,7 +133,7 @@ RenderParams small(View view = View::Front, int w = 160, int h = 120) {
 }
 
 TEST(Render, OctahedronCoversCentreNotCorners) {
-  const RenderParams p = small(View::Iso, 200, 150);
+  const RenderParams p = small(View::iso, 200, 150);
   const Image img = render_mesh(octahedron(), p);
   ASSERT_EQ(img.width, 200);
   ASSERT_EQ(img.height, 150);
@@ -145,7 +145,7 @@ TEST(Render, OctahedronCoversCentreNotCorners) {
 }
 
 TEST(Render, MeshFillsTheFrameWithAMargin) {
-  const RenderParams p = small(View::Front, 200, 200);
+  const RenderParams p = small(View::front, 200, 200);
   const Box2 b = silhouette(render_mesh(sphere(), p), p.background);
   // Fitted: the sphere spans most of the frame but does not touch its edges.
   EXPECT_GT(b.x0, 0);
@@ -160,40 +160,40 @@ TEST(Render, MeshFillsTheFrameWithAMargin) {
 
 TEST(Render, ViewsShowTheExpectedSilhouettes) {
   const Mesh long_in_x = box(4, 1, 1);
-  const RenderParams front = small(View::Front, 200, 200), side = small(View::Side, 200, 200);
+  const RenderParams front = small(View::front, 200, 200), side = small(View::side, 200, 200);
   const Box2 f = silhouette(render_mesh(long_in_x, front), front.background);
   const Box2 s = silhouette(render_mesh(long_in_x, side), side.background);
   EXPECT_GT(f.width(), 2.5 * f.height());  // front: the long side across
   EXPECT_LT(s.width(), 1.5 * s.height());  // side: looking down the long axis
   EXPECT_GT(s.width(), 0.6 * s.height());
   // Top view: z runs down the picture, so a box long in z stands tall.
-  const RenderParams top = small(View::Top, 200, 200);
+  const RenderParams top = small(View::top, 200, 200);
   const Box2 t = silhouette(render_mesh(box(1, 1, 4), top), top.background);
   EXPECT_GT(t.height(), 2.5 * t.width());
 }
 
 TEST(Render, AspectRatioIsRespected) {
   // A sphere stays round in a wide picture.
-  const RenderParams p = small(View::Front, 320, 120);
+  const RenderParams p = small(View::front, 320, 120);
   const Box2 b = silhouette(render_mesh(sphere(), p), p.background);
   EXPECT_NEAR(b.width(), b.height(), 3);
 }
 
 TEST(Render, HeightFieldMapsToTheColormapEnds) {
   const Mesh s = sphere();
-  RenderParams p = small(View::Top, 160, 160);
+  RenderParams p = small(View::top, 160, 160);
   p.show_legend = false;
   for (const Vec3& v : s.positions) p.vertex_scalar.push_back(v.y);
   // Looking down, the centre is the top of the sphere: the maximum.
   const Image top = render_mesh(s, p);
-  EXPECT_LT(chroma_angle(pixel(top, 80, 80), colormap_color(Colormap::Viridis, 1)), 6);
+  EXPECT_LT(chroma_angle(pixel(top, 80, 80), colormap_color(Colormap::viridis, 1)), 6);
   for (double& v : p.vertex_scalar) v = -v;
   const Image bottom = render_mesh(s, p);
-  EXPECT_LT(chroma_angle(pixel(bottom, 80, 80), colormap_color(Colormap::Viridis, 0)), 6);
+  EXPECT_LT(chroma_angle(pixel(bottom, 80, 80), colormap_color(Colormap::viridis, 0)), 6);
 
   // From the front: yellow above, purple below.
   for (double& v : p.vertex_scalar) v = -v;
-  p.view = View::Front;
+  p.view = View::front;
   const Image front = render_mesh(s, p);
   const Color up = pixel(front, 80, 30), down = pixel(front, 80, 130);
   EXPECT_GT(up[1], up[2]);
@@ -202,12 +202,12 @@ TEST(Render, HeightFieldMapsToTheColormapEnds) {
 
 TEST(Render, NonFiniteScalarsAreGreyAndOutOfTheRange) {
   const Mesh s = sphere();
-  RenderParams p = small(View::Top, 160, 160);
+  RenderParams p = small(View::top, 160, 160);
   p.show_legend = false;
   for (const Vec3& v : s.positions) p.vertex_scalar.push_back(v.y);
   p.vertex_scalar.back() = std::numeric_limits<double>::infinity();  // the south pole
   // The range still ends at the top: an infinite value would squash everything to one end.
-  EXPECT_LT(chroma_angle(pixel(render_mesh(s, p), 80, 80), colormap_color(Colormap::Viridis, 1)), 6);
+  EXPECT_LT(chroma_angle(pixel(render_mesh(s, p), 80, 80), colormap_color(Colormap::viridis, 1)), 6);
   std::fill(p.vertex_scalar.begin(), p.vertex_scalar.end(), std::numeric_limits<double>::quiet_NaN());
   const Color c = pixel(render_mesh(s, p), 80, 80);
   EXPECT_LT(chroma_angle(c, kNoDataColor), 2);
@@ -215,20 +215,20 @@ TEST(Render, NonFiniteScalarsAreGreyAndOutOfTheRange) {
 
 TEST(Render, GivenRangeOverridesTheData) {
   const Mesh s = sphere();
-  RenderParams p = small(View::Top, 160, 160);
+  RenderParams p = small(View::top, 160, 160);
   p.show_legend = false;
   for (const Vec3& v : s.positions) p.vertex_scalar.push_back(v.y);  // -1..1
   p.scalar_max = 2;                                                  // the top (1) is 2/3 up
-  EXPECT_LT(chroma_angle(pixel(render_mesh(s, p), 80, 80), colormap_color(Colormap::Viridis, 2.0 / 3)), 4);
+  EXPECT_LT(chroma_angle(pixel(render_mesh(s, p), 80, 80), colormap_color(Colormap::viridis, 2.0 / 3)), 4);
   p.scalar_min = 5;  // min above max
   EXPECT_THROW(render_mesh(s, p), Error);
   p.scalar_max = std::numeric_limits<double>::quiet_NaN();  // min alone above the data: all at the bottom
-  EXPECT_LT(chroma_angle(pixel(render_mesh(s, p), 80, 80), colormap_color(Colormap::Viridis, 0)), 4);
+  EXPECT_LT(chroma_angle(pixel(render_mesh(s, p), 80, 80), colormap_color(Colormap::viridis, 0)), 4);
 }
 
 TEST(Render, LegendTakesAStripOnTheRight) {
   const Mesh s = sphere();
-  RenderParams p = small(View::Front, 400, 240);
+  RenderParams p = small(View::front, 400, 240);
   for (const Vec3& v : s.positions) p.vertex_scalar.push_back(v.y);
   p.scalar_title = "height";
   const Image with = render_mesh(s, p);
@@ -241,7 +241,7 @@ TEST(Render, LegendTakesAStripOnTheRight) {
         n += chroma_angle(pixel(img, x, y), c) < 3 ? 1 : 0;
     return n;
   };
-  const Color mid = colormap_color(Colormap::Viridis, 0.5);
+  const Color mid = colormap_color(Colormap::viridis, 0.5);
   EXPECT_GT(right_strip(with, mid), 10);  // the middle of the colour bar
   EXPECT_EQ(right_strip(without, mid), 0);
   // The sphere moves left to make room.
@@ -249,15 +249,15 @@ TEST(Render, LegendTakesAStripOnTheRight) {
 }
 
 TEST(Render, ColormapEndsAndInterpolation) {
-  EXPECT_EQ(colormap_color(Colormap::Viridis, 0), (Color{68, 1, 84}));  // matplotlib viridis(0)
-  EXPECT_EQ(colormap_color(Colormap::Viridis, 1), (Color{253, 231, 37}));
-  EXPECT_EQ(colormap_color(Colormap::Viridis, -3), colormap_color(Colormap::Viridis, 0));
-  EXPECT_EQ(colormap_color(Colormap::Viridis, 7), colormap_color(Colormap::Viridis, 1));
-  EXPECT_EQ(colormap_color(Colormap::Viridis, std::nan("")), kNoDataColor);
-  const Color mid = colormap_color(Colormap::CoolWarm, 0.5);
+  EXPECT_EQ(colormap_color(Colormap::viridis, 0), (Color{68, 1, 84}));  // matplotlib viridis(0)
+  EXPECT_EQ(colormap_color(Colormap::viridis, 1), (Color{253, 231, 37}));
+  EXPECT_EQ(colormap_color(Colormap::viridis, -3), colormap_color(Colormap::viridis, 0));
+  EXPECT_EQ(colormap_color(Colormap::viridis, 7), colormap_color(Colormap::viridis, 1));
+  EXPECT_EQ(colormap_color(Colormap::viridis, std::nan("")), kNoDataColor);
+  const Color mid = colormap_color(Colormap::cool_warm, 0.5);
   EXPECT_NEAR(mid[0], mid[2], 1);  // diverging: neutral in the middle
-  EXPECT_GT(colormap_color(Colormap::CoolWarm, 0)[2], colormap_color(Colormap::CoolWarm, 0)[0]);
-  EXPECT_GT(colormap_color(Colormap::CoolWarm, 1)[0], colormap_color(Colormap::CoolWarm, 1)[2]);
+  EXPECT_GT(colormap_color(Colormap::cool_warm, 0)[2], colormap_color(Colormap::cool_warm, 0)[0]);
+  EXPECT_GT(colormap_color(Colormap::cool_warm, 1)[0], colormap_color(Colormap::cool_warm, 1)[2]);
 }
 
 TEST(Render, LabelPaletteIsDistinct) {
@@ -270,7 +270,7 @@ TEST(Render, LabelPaletteIsDistinct) {
 TEST(Render, TwoLabelsGiveTwoHues) {
   // A square facing the front camera, split along its diagonal into two labelled triangles.
   const Mesh quad = make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 3}});
-  RenderParams p = small(View::Front, 100, 100);
+  RenderParams p = small(View::front, 100, 100);
   p.face_labels = {0, 1};
   const Image img = render_mesh(quad, p);
   const Color lower_right = pixel(img, 70, 70), upper_left = pixel(img, 30, 30);
@@ -283,7 +283,7 @@ TEST(Render, TwoLabelsGiveTwoHues) {
 
 TEST(Render, LabelBordersAreDark) {
   const Mesh quad = make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 3}});
-  RenderParams p = small(View::Front, 100, 100);
+  RenderParams p = small(View::front, 100, 100);
   p.face_labels = {0, 1};
   const auto diagonal_min = [](const Image& img) {
     int darkest = 255;
@@ -302,7 +302,7 @@ TEST(Render, LabelBordersAreDark) {
 
 TEST(Render, IsolinesDrawLevelLines) {
   const Mesh s = sphere(48, 96);
-  RenderParams p = small(View::Front, 200, 200);
+  RenderParams p = small(View::front, 200, 200);
   p.show_legend = false;
   for (const Vec3& v : s.positions) p.vertex_scalar.push_back(v.y);
   const Image plain = render_mesh(s, p);
@@ -324,9 +324,9 @@ TEST(Render, IsolinesDrawLevelLines) {
 
 TEST(Render, LegendCopesWithAwkwardTitlesAndSizes) {
   const Mesh s = sphere(12, 24);
-  RenderParams p = small(View::Front, 400, 240);
+  RenderParams p = small(View::front, 400, 240);
   for (const Vec3& v : s.positions) p.vertex_scalar.push_back(v.y);
-  const Color mid = colormap_color(Colormap::Viridis, 0.5);
+  const Color mid = colormap_color(Colormap::viridis, 0.5);
   const auto bar_pixels = [&](const Image& img) {
     return count_pixels(img,
                         [&](Color c) { return chroma_angle(c, mid) < 2 && std::abs(c[1] - mid[1]) < 6; });
@@ -338,7 +338,7 @@ TEST(Render, LegendCopesWithAwkwardTitlesAndSizes) {
   }
   p.width = p.height = 16;  // no room for a legend: the mesh alone
   EXPECT_NO_THROW(render_mesh(s, p));
-  p = small(View::Front, 300, 200);
+  p = small(View::front, 300, 200);
   p.vertex_scalar.assign(s.vertex_count(), 5.0);  // constant: the middle of the map
   EXPECT_LT(chroma_angle(pixel(render_mesh(s, p), 100, 100), mid), 6);
 }
@@ -348,7 +348,7 @@ TEST(Render, RealMeshFromTheSharedData) {
       std::filesystem::path(REEBSHAPE_SHARED_DATA) / "open/hand/hand_lowres.obj";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is absent";
   const Mesh m = read_mesh(file).mesh;
-  RenderParams p = small(View::Front, 320, 240);
+  RenderParams p = small(View::front, 320, 240);
   const Image img = render_mesh(m, p);
   const int covered = count_pixels(img, [&](Color c) { return c != p.background; });
   EXPECT_GT(covered, 320 * 240 / 10);
@@ -371,13 +371,13 @@ Overlay::Polyline line(Vec3 a, Vec3 b) {
 }
 
 TEST(Render, OverlayInFrontIsDrawn) {
-  RenderParams p = small(View::Front, 200, 200);
+  RenderParams p = small(View::front, 200, 200);
   p.overlay.polylines.push_back(line({-0.6, 0, 1.5}, {0.6, 0, 1.5}));  // between the eye and the sphere
   EXPECT_GT(count_pixels(render_mesh(sphere(), p), magenta), 100);
 }
 
 TEST(Render, OverlayInsideIsHiddenOrXRayed) {
-  RenderParams p = small(View::Front, 200, 200);
+  RenderParams p = small(View::front, 200, 200);
   p.overlay.polylines.push_back(line({-0.5, 0, 0}, {0.5, 0, 0}));  // inside the closed sphere
   Overlay::Point inside;
   inside.position = {0, 0.3, 0};
@@ -393,7 +393,7 @@ TEST(Render, OverlayInsideIsHiddenOrXRayed) {
 
 TEST(Render, OverlayPartlyHiddenIsSplit) {
   // A line through the sphere: its two ends stick out and are visible, its middle is inside.
-  RenderParams p = small(View::Front, 320, 200);
+  RenderParams p = small(View::front, 320, 200);
   p.overlay.polylines.push_back(line({-2, 0, 0}, {2, 0, 0}));
   p.overlay.show_hidden = false;
   const Image img = render_mesh(sphere(), p);
@@ -411,7 +411,7 @@ TEST(Render, OverlayPartlyHiddenIsSplit) {
 }
 
 TEST(Render, OverlayThroughTheEyeAndFarAwayIsClipped) {
-  RenderParams p = small(View::Front, 200, 200);
+  RenderParams p = small(View::front, 200, 200);
   // The front camera sits on +z: this line starts behind it and runs through the sphere.
   p.overlay.polylines.push_back(line({0.3, 0.3, 100}, {0.3, 0.3, -100}));
   p.overlay.polylines.push_back(line({-1e9, 5, 0}, {1e9, 5, 0}));        // far above, off the picture
@@ -429,7 +429,7 @@ TEST(Render, OverlayThroughTheEyeAndFarAwayIsClipped) {
 TEST(Render, OverlayOnTheSurfaceStaysVisible) {
   // A polyline through vertices of the sphere (on the surface) facing the camera.
   const Mesh s = sphere(24, 48);
-  RenderParams p = small(View::Side, 200, 200);  // the camera on +x sees the sectors near angle 0
+  RenderParams p = small(View::side, 200, 200);  // the camera on +x sees the sectors near angle 0
   Overlay::Polyline l;
   l.color = {255, 0, 255};
   for (int i = 8; i <= 16; ++i) l.points.push_back(s.positions[1 + (i - 1) * 48]);  // one meridian
@@ -439,7 +439,7 @@ TEST(Render, OverlayOnTheSurfaceStaysVisible) {
 }
 
 TEST(Render, PointsAreDrawnWithOutline) {
-  RenderParams p = small(View::Front, 200, 200);
+  RenderParams p = small(View::front, 200, 200);
   Overlay::Point pt;
   pt.position = {0, 0, 1.5};
   pt.color = {255, 0, 255};
@@ -453,7 +453,7 @@ TEST(Render, PointsAreDrawnWithOutline) {
 }
 
 TEST(Render, EdgesDarkenTheSurface) {
-  RenderParams p = small(View::Iso, 200, 150);
+  RenderParams p = small(View::iso, 200, 150);
   const Mesh o = octahedron();
   const Image plain = render_mesh(o, p);
   p.draw_edges = true;
@@ -464,14 +464,14 @@ TEST(Render, EdgesDarkenTheSurface) {
 
 TEST(Render, DeterministicAndAllViewsWork) {
   const Mesh s = sphere(12, 24);
-  for (View v : {View::Front, View::Side, View::Top, View::Iso}) {
+  for (View v : {View::front, View::side, View::top, View::iso}) {
     RenderParams p = small(v);
-    p.smooth_shading = v != View::Top;
-    p.supersample = v == View::Iso ? 3 : 2;
+    p.smooth_shading = v != View::top;
+    p.supersample = v == View::iso ? 3 : 2;
     const Image a = render_mesh(s, p), b = render_mesh(s, p);
     EXPECT_EQ(a.rgba, b.rgba) << view_name(v);
   }
-  EXPECT_EQ(view_name(View::Side), "side");
+  EXPECT_EQ(view_name(View::side), "side");
 }
 
 TEST(Render, DegenerateAndNonManifoldMeshesRender) {
@@ -487,7 +487,7 @@ TEST(Render, DegenerateAndNonManifoldMeshesRender) {
                             {nan, 0, 0},
                             {1e6, 1e6, 1e6}},
                            {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {0, 1, 5}, {0, 1, 2}, {2, 3, 6}});
-  RenderParams p = small(View::Front, 120, 120);
+  RenderParams p = small(View::front, 120, 120);
   p.draw_edges = true;
   const Image img = render_mesh(m, p);
   EXPECT_FALSE(same(pixel(img, 60, 60), p.background));
@@ -498,10 +498,10 @@ TEST(Render, InvalidInputThrows) {
   const Mesh o = octahedron();
   const std::pair<int, int> sizes[] = {{15, 100}, {100, 15}, {8193, 100}, {100, 8193}, {0, 0}, {-5, 100}};
   for (auto [w, h] : sizes) {
-    RenderParams p = small(View::Front, w, h);
+    RenderParams p = small(View::front, w, h);
     EXPECT_THROW(render_mesh(o, p), Error) << w << "x" << h;
   }
-  EXPECT_NO_THROW(render_mesh(o, small(View::Front, 16, 16)));
+  EXPECT_NO_THROW(render_mesh(o, small(View::front, 16, 16)));
   RenderParams p = small();
   p.supersample = 0;
   EXPECT_THROW(render_mesh(o, p), Error);
@@ -541,7 +541,7 @@ TEST(Render, InvalidInputThrows) {
 }
 
 TEST(Render, EncodePngRoundTrips) {
-  RenderParams p = small(View::Iso, 64, 48);
+  RenderParams p = small(View::iso, 64, 48);
   const Image img = render_mesh(octahedron(), p);
   const std::vector<std::uint8_t> png = encode_png(img);
   ASSERT_GT(png.size(), 8u);

@@ -740,9 +740,9 @@ Mesh parse_ply(std::string_view bytes, const std::string& name, MeshFormat* form
     read_binary(h, bytes, name, mesh);
   }
   if (format != nullptr) {
-    *format = h.encoding == Encoding::ascii           ? MeshFormat::PlyAscii
-              : h.encoding == Encoding::little_endian ? MeshFormat::PlyBinaryLittleEndian
-                                                      : MeshFormat::PlyBinaryBigEndian;
+    *format = h.encoding == Encoding::ascii           ? MeshFormat::ply_ascii
+              : h.encoding == Encoding::little_endian ? MeshFormat::ply_binary_little_endian
+                                                      : MeshFormat::ply_binary_big_endian;
   }
   return mesh;
 }

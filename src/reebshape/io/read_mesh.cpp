@@ -70,19 +70,19 @@ std::string read_raw(const std::filesystem::path& path) {
 
 std::string_view format_name(MeshFormat format) {
   switch (format) {
-    case MeshFormat::Off:
+    case MeshFormat::off:
       return "off";
-    case MeshFormat::Obj:
+    case MeshFormat::obj:
       return "obj";
-    case MeshFormat::PlyAscii:
+    case MeshFormat::ply_ascii:
       return "ply-ascii";
-    case MeshFormat::PlyBinaryLittleEndian:
+    case MeshFormat::ply_binary_little_endian:
       return "ply-binary-le";
-    case MeshFormat::PlyBinaryBigEndian:
+    case MeshFormat::ply_binary_big_endian:
       return "ply-binary-be";
-    case MeshFormat::StlAscii:
+    case MeshFormat::stl_ascii:
       return "stl-ascii";
-    case MeshFormat::StlBinary:
+    case MeshFormat::stl_binary:
       return "stl-binary";
   }
   return "unknown";
@@ -109,11 +109,11 @@ LoadedMesh read_mesh(const std::filesystem::path& path) {
   switch (ext.kind) {
     case io_detail::MeshKind::off:
       loaded.mesh = parse_off(bytes, name);
-      loaded.format = MeshFormat::Off;
+      loaded.format = MeshFormat::off;
       break;
     case io_detail::MeshKind::obj:
       loaded.mesh = parse_obj(bytes, name);
-      loaded.format = MeshFormat::Obj;
+      loaded.format = MeshFormat::obj;
       break;
     case io_detail::MeshKind::ply:
       loaded.mesh = parse_ply(bytes, name, &loaded.format);

@@ -9,14 +9,22 @@
 
 namespace reebshape {
 
-enum class MeshFormat { Off, Obj, PlyAscii, PlyBinaryLittleEndian, PlyBinaryBigEndian, StlAscii, StlBinary };
+enum class MeshFormat {
+  off,
+  obj,
+  ply_ascii,
+  ply_binary_little_endian,
+  ply_binary_big_endian,
+  stl_ascii,
+  stl_binary
+};
 
 /// "off", "obj", "ply-ascii", "ply-binary-le", "ply-binary-be", "stl-ascii", "stl-binary".
 std::string_view format_name(MeshFormat format);
 
 struct LoadedMesh {
   Mesh mesh;
-  MeshFormat format = MeshFormat::Off;
+  MeshFormat format = MeshFormat::off;
   bool gzip = false;
 };
 

@@ -252,7 +252,7 @@ Mesh parse_stl(std::string_view bytes, const std::string& name, MeshFormat* form
     if (std::endian::native == std::endian::big) n = __builtin_bswap32(n);
     // The size test comes first: binary files may start with "solid" too.
     if (84 + 50 * static_cast<std::uint64_t>(n) == size) {
-      if (format != nullptr) *format = MeshFormat::StlBinary;
+      if (format != nullptr) *format = MeshFormat::stl_binary;
       return parse_binary(bytes, name, n);
     }
   }
@@ -261,7 +261,7 @@ Mesh parse_stl(std::string_view bytes, const std::string& name, MeshFormat* form
                   n, 84 + 50 * static_cast<std::uint64_t>(n), io_detail::plural(size, "byte"));
   if (starts_with_solid(bytes)) {
     if (size >= 84 && looks_binary(bytes)) throw_at_byte(name, 80, binary_mismatch);
-    if (format != nullptr) *format = MeshFormat::StlAscii;
+    if (format != nullptr) *format = MeshFormat::stl_ascii;
     return parse_ascii(bytes, name);
   }
   if (size == 0) throw_at_byte(name, 0, "empty file");

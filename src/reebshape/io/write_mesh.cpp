@@ -107,7 +107,7 @@ void put_xyz(OutBuffer& out, const Vec3& p) {
   out.put_double(p.z);
 }
 
-void put_rgb_int(OutBuffer& out, const Rgb& c) {
+void put_rgb_int(OutBuffer& out, const Color& c) {
   for (const std::uint8_t v : c) {
     out.put(' ');
     out.put_uint(v);

@@ -8,17 +8,16 @@
 #include <string_view>
 #include <vector>
 
+#include "reebshape/mesh/color.hpp"
 #include "reebshape/mesh/mesh.hpp"
 
 namespace reebshape {
 
-using Rgb = std::array<std::uint8_t, 3>;
-
 /// Optional per-element data; an empty vector means absent. Sizes must match the mesh.
 struct MeshAttributes {
-  std::vector<Rgb> vertex_colors;
+  std::vector<Color> vertex_colors;
   std::vector<double> vertex_scalar;  ///< written as PLY property "value"
-  std::vector<Rgb> face_colors;
+  std::vector<Color> face_colors;
   std::vector<std::int32_t> face_labels;  ///< written as PLY property "label"
 };
 

@@ -12,20 +12,20 @@ namespace reebshape {
 
 std::string_view view_name(View view) {
   switch (view) {
-    case View::Front:
+    case View::front:
       return "front";
-    case View::Side:
+    case View::side:
       return "side";
-    case View::Top:
+    case View::top:
       return "top";
-    case View::Iso:
+    case View::iso:
       return "iso";
   }
   return "iso";
 }
 
 std::optional<View> view_from_name(std::string_view name) {
-  for (View v : {View::Front, View::Side, View::Top, View::Iso})
+  for (View v : {View::front, View::side, View::top, View::iso})
     if (view_name(v) == name) return v;
   return std::nullopt;
 }
@@ -37,16 +37,16 @@ Camera fit_camera(View view, const std::vector<Vec3>& points, const Viewport& vi
   Camera cam;
   Vec3 forward, up;
   switch (view) {
-    case View::Front:
+    case View::front:
       forward = {0, 0, -1}, up = {0, 1, 0};
       break;
-    case View::Side:
+    case View::side:
       forward = {-1, 0, 0}, up = {0, 1, 0};
       break;
-    case View::Top:
+    case View::top:
       forward = {0, -1, 0}, up = {0, 0, -1};
       break;
-    case View::Iso: {
+    case View::iso: {
       forward = normalized(Vec3{-1, -1, -1});
       const Vec3 y{0, 1, 0};
       up = normalized(y - dot(y, forward) * forward);

@@ -119,7 +119,7 @@ constexpr std::array<Color, 18> kLabelPalette{{
 
 Color colormap_color(Colormap map, double t) {
   if (std::isnan(t)) return kNoDataColor;
-  return map == Colormap::CoolWarm ? sample(kCoolWarm, t) : sample(kViridis, t);
+  return map == Colormap::cool_warm ? sample(kCoolWarm, t) : sample(kViridis, t);
 }
 
 Color label_color(std::int32_t label) {

@@ -88,7 +88,7 @@ struct Legend {
   double min = 0, max = 1;
   bool has_range = false;    // false when no finite value exists
   bool has_no_data = false;  // draw the swatch of non-finite values
-  Colormap colormap = Colormap::Viridis;
+  Colormap colormap = Colormap::viridis;
   // Layout, filled by layout_legend.
   std::string shown_title;  // the title, cut with an ellipsis if even a small font is too wide
   double font_size = 12, title_font_size = 12, tick_width = 0, strip_width = 0;

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "reebshape/mesh/color.hpp"
 #include "reebshape/mesh/mesh.hpp"
 
 namespace reebshape {
@@ -22,20 +23,28 @@ struct Image {
 std::vector<std::uint8_t> encode_png(const Image& image);
 
 /// Camera directions (the distance and framing are fitted to the mesh).
-/// Front: looks along -z, y up, x right. Side: camera on +x looking along -x, y up, +z to the left.
-/// Top: looks down -y, x right, +z towards the bottom of the picture. Iso: camera on the (1,1,1)
+/// front: looks along -z, y up, x right. side: camera on +x looking along -x, y up, +z to the left.
+/// top: looks down -y, x right, +z towards the bottom of the picture. iso: camera on the (1,1,1)
 /// diagonal side of the box looking at its centre, y up.
-enum class View { Front, Side, Top, Iso };
+enum class View {
+  front,
+  side,
+  top,
+  iso,
+  Iso = iso,  ///< old spelling, still used by apps/cli: remove once it says View::iso
+};
 
 /// "front", "side", "top", "iso".
 std::string_view view_name(View view);
 /// The view of a name given by view_name, or nullopt.
 std::optional<View> view_from_name(std::string_view name);
 
-using Color = std::array<std::uint8_t, 3>;
-
 /// Viridis (perceptually uniform, sequential) or Moreland's cool-warm (diverging, for signed data).
-enum class Colormap { Viridis, CoolWarm };
+enum class Colormap {
+  viridis,
+  cool_warm,
+  CoolWarm = cool_warm,  ///< old spelling, still used by apps/cli: remove once it says cool_warm
+};
 
 /// The sRGB colour of a colormap at t in [0, 1] (clamped; NaN gives the neutral grey).
 Color colormap_color(Colormap map, double t);
@@ -71,12 +80,12 @@ struct Overlay {
 };
 
 struct RenderParams {
-  View view = View::Iso;
+  View view = View::iso;
   int width = 1024, height = 768;
   /// Per-vertex scalar, coloured with a perceptual colormap and a legend (empty: none).
   std::vector<double> vertex_scalar;
   std::string scalar_title = "value";
-  Colormap colormap = Colormap::Viridis;
+  Colormap colormap = Colormap::viridis;
   /// Range mapped to the colormap's ends; NaN means the finite minimum / maximum of the data.
   double scalar_min = std::numeric_limits<double>::quiet_NaN();
   double scalar_max = std::numeric_limits<double>::quiet_NaN();
