@@ -102,6 +102,8 @@ reebshape_module(render DEPS reebshape::mesh embree PkgConfig::CAIRO stb Threads
 reebshape_module(reeb DEPS reebshape::mesh reebshape::fields)
 reebshape_module(skeleton DEPS reebshape::reeb)
 reebshape_module(segment DEPS reebshape::skeleton)
+# Benchmark metrics (segmentation; retrieval next) and fixtures with a known answer.
+reebshape_module(eval DEPS reebshape::segment)
 reebshape_module(pipeline DEPS reebshape::segment FastFloat::fast_float)
 # io writes and reads every result type (the versioned JSON formats, DOT, VTK), so it comes after
 # the pipeline; no algorithm module uses it.
@@ -110,7 +112,7 @@ reebshape_module(io DEPS reebshape::pipeline ZLIB::ZLIB FastFloat::fast_float ti
 
 # The whole core as one target for applications.
 add_library(reebshape INTERFACE)
-target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton reebshape::segment reebshape::pipeline reebshape::io)
+target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton reebshape::segment reebshape::eval reebshape::pipeline reebshape::io)
 
 file(GLOB REEBSHAPE_CLI_SRCS CONFIGURE_DEPENDS apps/cli/*.cpp)
 add_executable(reebshape_cli ${REEBSHAPE_CLI_SRCS})

@@ -30,7 +30,7 @@
 #include "reebshape/io/write_mesh.hpp"
 #include "reebshape/mesh/polygon_labels.hpp"
 #include "reebshape/mesh/topology.hpp"
-#include "reebshape/segment/seg_metrics.hpp"
+#include "reebshape/eval/seg_metrics.hpp"
 
 namespace reebshape::cli {
 namespace {

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "reebshape/common/error.hpp"
 #include "reebshape/io/write_mesh.hpp"
+#include "reebshape/eval/part_shapes.hpp"
 #include "reebshape/mesh/generators.hpp"
 
 namespace reebshape::cli {

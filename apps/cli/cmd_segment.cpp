@@ -75,7 +75,7 @@ void add_segment_input_options(CLI::App& app, SegmentInputOptions& o) {
   app.add_option("--creases", o.params.crease_cuts,
                  "also cut along concave creases (the minima rule; a watershed on concavity)")
       ->capture_default_str();
-  app.add_option("--crease-radius", o.params.creases.radius,
+  app.add_option("--crease-radius", o.params.creases.concavity.radius,
                  "creases: ball radius for the concavity, fraction of sqrt(component area / 4 pi)")
       ->capture_default_str()
       ->check(CLI::Range(1e-4, 1.0));

@@ -12,7 +12,7 @@
 #include "reebshape/io/write_mesh.hpp"
 #include "reebshape/mesh/generators.hpp"
 #include "reebshape/mesh/topology.hpp"
-#include "reebshape/segment/seg_metrics.hpp"
+#include "reebshape/eval/seg_metrics.hpp"
 #include "support/run_cli.hpp"
 
 namespace {

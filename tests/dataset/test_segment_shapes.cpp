@@ -17,7 +17,7 @@
 #include "reebshape/fields/geodesic_heat.hpp"
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/read_mesh.hpp"
-#include "reebshape/segment/seg_metrics.hpp"
+#include "reebshape/eval/seg_metrics.hpp"
 #include "reebshape/segment/segmentation.hpp"
 #include "shapes_dev.hpp"
 

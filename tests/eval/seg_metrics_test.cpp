@@ -14,7 +14,7 @@
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/generators.hpp"
 #include "reebshape/mesh/topology.hpp"
-#include "reebshape/segment/seg_metrics.hpp"
+#include "reebshape/eval/seg_metrics.hpp"
 
 namespace {
 

@@ -10,7 +10,9 @@
 #include "mesh_test_util.hpp"
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/analysis.hpp"
+#include "reebshape/eval/part_shapes.hpp"
 #include "reebshape/mesh/generators.hpp"
+#include "reebshape/mesh/marching_tetrahedra.hpp"
 #include "reebshape/mesh/repair.hpp"
 
 namespace reebshape {

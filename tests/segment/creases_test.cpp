@@ -6,9 +6,10 @@
 #include <cmath>
 #include <numeric>
 
+#include "reebshape/eval/part_shapes.hpp"
 #include "reebshape/mesh/generators.hpp"
 #include "reebshape/segment/creases.hpp"
-#include "reebshape/segment/seg_metrics.hpp"
+#include "reebshape/eval/seg_metrics.hpp"
 
 namespace reebshape {
 namespace {
@@ -19,7 +20,7 @@ namespace {
 TEST(Creases, SphereConcavityIsMinusHalfTheRadiusRatioInEitherWinding) {
   Mesh mesh = make_sphere(4);
   for (Vec3& p : mesh.positions) p = p * 3.0;
-  const CreaseParams params{.radius = 0.1};
+  const ConcavityParams params{.radius = 0.1};
   const std::vector<double> c = face_concavity(mesh, compute_topology(mesh), params);
   const double mean = std::accumulate(c.begin(), c.end(), 0.0) / static_cast<double>(c.size());
   EXPECT_NEAR(mean, -0.05, 0.003);

@@ -14,8 +14,9 @@
 #include "reebshape/fields/geodesic_heat.hpp"
 #include "reebshape/fields/height.hpp"
 #include "reebshape/mesh/analysis.hpp"
+#include "reebshape/eval/part_shapes.hpp"
 #include "reebshape/mesh/generators.hpp"
-#include "reebshape/segment/seg_metrics.hpp"
+#include "reebshape/eval/seg_metrics.hpp"
 #include "reebshape/segment/segmentation.hpp"
 
 namespace reebshape {

@@ -10,6 +10,7 @@
 #include "reebshape/fields/geodesic_heat.hpp"
 #include "reebshape/fields/height.hpp"
 #include "reebshape/mesh/analysis.hpp"
+#include "reebshape/eval/part_shapes.hpp"
 #include "reebshape/mesh/generators.hpp"
 #include "reebshape/skeleton/skeleton.hpp"
 

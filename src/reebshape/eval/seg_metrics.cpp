@@ -1,4 +1,4 @@
-#include "reebshape/segment/seg_metrics.hpp"
+#include "reebshape/eval/seg_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

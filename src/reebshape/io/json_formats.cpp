@@ -121,7 +121,7 @@ json segmentation_params_json(const SegmentationParams& p) {
           {"junction_growth", p.junction_growth},
           {"junction_window", p.junction_window},
           {"creases", p.crease_cuts},
-          {"crease_radius", p.creases.radius},
+          {"crease_radius", p.creases.concavity.radius},
           {"crease_threshold", p.creases.threshold},
           {"crease_area", p.creases.min_area},
           {"crease_convexity", p.creases.min_convexity},

@@ -15,15 +15,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "reebshape/fields/concavity.hpp"
 #include "reebshape/mesh/mesh.hpp"
 #include "reebshape/mesh/topology.hpp"
 
 namespace reebshape {
 
 struct CreaseParams {
-  /// The ball's radius as a fraction of each component's size sqrt(area / 4 pi) (the radius of
-  /// the sphere of the same area).
-  double radius = 0.07;
+  ConcavityParams concavity;  ///< the ball of face_concavity (fields/concavity.hpp)
   /// A face is in a crease band when its concavity (see face_concavity) exceeds this. A sharp
   /// right-angled concave edge through the ball's centre scores 1/2, a 30-degree one 1/6; the
   /// inside of a cylinder of radius R scores r / 2R (r the ball's radius), a convex tube 0.
@@ -36,17 +35,6 @@ struct CreaseParams {
   /// floor of a cavity, which a concave ring encloses too but nobody calls a part).
   double min_convexity = 0.25;
 };
-
-/// Per face: the mean over its corners of 1/(2 pi r) times the largest eigenvalue, in the vertex's
-/// tangent plane, of the integrated curvature tensor sum_e theta_e |e ∩ ball| e e^T / |e|^2 over
-/// the edges reached from the vertex inside the ball of radius r around it (theta_e the signed dihedral
-/// angle, positive where the surface folds inward): r/2 times the most concave principal curvature, averaged
-/// over the ball. Scale-free: -r/2R on a sphere of radius R, 0 on a convex tube, r/2R inside a cylinder, 1/2
-/// on a right-angled concave crease. Outward is told by each closed component's signed volume; open
-/// components trust their winding. Edges that are boundary, non-manifold or between inconsistently wound
-/// faces count 0. `edge_angle`, when given, receives theta_e per topology edge.
-std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, const CreaseParams& params,
-                                   std::vector<double>* edge_angle = nullptr);
 
 struct CreasePatches {
   /// Per face: its patch, in [0, patch_count). A component with fewer than two seed patches is
