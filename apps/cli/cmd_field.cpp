@@ -106,10 +106,10 @@ Runner add_field_command(CLI::App& app, const Context& ctx) {
       params.scalar_title = o->type;
       params.isolines = 12;
       params.overlay = overlay;
-      params.view = view_from_name(o->view).value_or(View::Iso);
+      params.view = view_from_name(o->view).value_or(View::iso);
       if (spec.kind == FieldKind::gaussian || spec.kind == FieldKind::mean ||
           spec.kind == FieldKind::curvature_index) {
-        params.colormap = Colormap::CoolWarm;
+        params.colormap = Colormap::cool_warm;
         // Symmetric range around 0 over the central 98% of the values, so outliers do not wash it out.
         std::vector<double> finite;
         for (double v : values)

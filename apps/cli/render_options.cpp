@@ -24,7 +24,7 @@ std::pair<int, int> parse_size(const std::string& s) {
 
 void apply_picture_options(const PictureOptions& o, RenderParams& params) {
   std::tie(params.width, params.height) = parse_size(o.size);
-  params.view = view_from_name(o.view).value_or(View::Iso);
+  params.view = view_from_name(o.view).value_or(View::iso);
 }
 
 }  // namespace reebshape::cli

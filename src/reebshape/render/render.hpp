@@ -31,7 +31,6 @@ enum class View {
   side,
   top,
   iso,
-  Iso = iso,  ///< old spelling, still used by apps/cli: remove once it says View::iso
 };
 
 /// "front", "side", "top", "iso".
@@ -43,7 +42,6 @@ std::optional<View> view_from_name(std::string_view name);
 enum class Colormap {
   viridis,
   cool_warm,
-  CoolWarm = cool_warm,  ///< old spelling, still used by apps/cli: remove once it says cool_warm
 };
 
 /// The sRGB colour of a colormap at t in [0, 1] (clamped; NaN gives the neutral grey).
