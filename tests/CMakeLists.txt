@@ -51,3 +51,11 @@ if(VTK_FOUND)
 else()
   message(STATUS "VTK 9.1 not found: test_reeb_vtk is not built (scripts/setup --peers installs it)")
 endif()
+
+# The JSON Schemas of docs/formats against the CLI's real outputs, and its .vtp meshes parsed back
+# (tests/formats; python3-jsonschema, skipped with exit 77 without it). About 5 s.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME formats.schemas COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/formats/test_schemas.py)
+  set_tests_properties(formats.schemas PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "REEBSHAPE_CLI=$<TARGET_FILE:reebshape_cli>;REEBSHAPE_SOURCE_DIR=${PROJECT_SOURCE_DIR};REEBSHAPE_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/formats")
+endif()

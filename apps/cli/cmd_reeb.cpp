@@ -22,6 +22,7 @@
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/graph_export.hpp"
 #include "reebshape/io/json_formats.hpp"
+#include "reebshape/io/mesh_vtk.hpp"
 #include "reebshape/io/write_mesh.hpp"
 #include "reebshape/mesh/polygon_labels.hpp"
 #include "reebshape/reeb/embedding.hpp"
@@ -38,7 +39,7 @@ using nlohmann::json;
 
 struct ReebOptions {
   GraphOptions input;
-  std::string output, png, dot, vtk, labels;
+  std::string output, png, dot, vtk, vtk_mesh, labels;
   PictureOptions picture;
 };
 
@@ -77,12 +78,16 @@ Runner add_reeb_command(CLI::App& app, const Context& ctx) {
   add_picture_options(app, o->picture, "--png ");
   app.add_option("--dot", o->dot, "the graph for Graphviz");
   app.add_option("--vtk", o->vtk, "the embedded graph as legacy VTK (POLYDATA, ASCII)");
+  app.add_option("--vtk-mesh", o->vtk_mesh,
+                 "the mesh for ParaView (.vtp): f and arc per vertex, arc per face");
   app.add_option("--labels", o->labels, "per face, its arc id (.seg: one integer per line)");
 
   return [o, &ctx]() {
-    if (o->output.empty() && o->png.empty() && o->dot.empty() && o->vtk.empty() && o->labels.empty())
-      throw InputError("reeb: nothing to do; give -o FILE.json, --png, --dot, --vtk or --labels");
-    for (const std::string* p : {&o->output, &o->png, &o->dot, &o->vtk, &o->labels}) check_output_dir(*p);
+    if (o->output.empty() && o->png.empty() && o->dot.empty() && o->vtk.empty() && o->labels.empty() &&
+        o->vtk_mesh.empty())
+      throw InputError("reeb: nothing to do; give -o FILE.json, --png, --dot, --vtk, --vtk-mesh or --labels");
+    for (const std::string* p : {&o->output, &o->png, &o->dot, &o->vtk, &o->vtk_mesh, &o->labels})
+      check_output_dir(*p);
     check_graph_options(o->input);
     if (!o->png.empty()) parse_size(o->picture.size);  // bad --size: refuse before the work
 
@@ -113,6 +118,8 @@ Runner add_reeb_command(CLI::App& app, const Context& ctx) {
           o->dot, reeb_graph_dot(graph, fmt::format("Reeb graph of {} on {}", field_name,
                                                     std::filesystem::path(o->input.mesh).filename().string())));
     if (!o->vtk.empty()) write_file_atomically(o->vtk, reeb_graph_vtk(graph, mesh, embedded));
+    if (!o->vtk_mesh.empty())
+      write_file_atomically(o->vtk_mesh, encode_mesh_vtp(mesh, reeb_graph_mesh_data(field.values, graph)));
     if (!o->labels.empty()) {
       std::vector<std::int32_t> labels(mesh.face_count());
       for (std::size_t t = 0; t < labels.size(); ++t)

@@ -26,6 +26,7 @@
 #include "reebshape/io/csv.hpp"
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/json_formats.hpp"
+#include "reebshape/io/mesh_vtk.hpp"
 #include "reebshape/io/read_mesh.hpp"
 #include "reebshape/io/write_mesh.hpp"
 #include "reebshape/mesh/polygon_labels.hpp"
@@ -156,7 +157,7 @@ std::map<std::string, int> read_segment_counts(const std::string& path, const st
 
 Runner add_segment_command(CLI::App& app, const Context& ctx) {
   struct Options : SegmentInputOptions {
-    std::string output, hierarchy, png, ply;
+    std::string output, hierarchy, png, ply, vtk;
     PictureOptions picture;
   };
   auto o = std::make_shared<Options>();
@@ -166,11 +167,14 @@ Runner add_segment_command(CLI::App& app, const Context& ctx) {
   app.add_option("--png", o->png, "picture: one colour per segment, the constriction contours in red");
   add_picture_options(app, o->picture, "--png ");
   app.add_option("--ply", o->ply, "the mesh as binary PLY with per-face colours and labels");
+  app.add_option("--vtk", o->vtk,
+                 "the mesh for ParaView (.vtp): labels of every level per face, f per vertex");
 
   return [o, &ctx]() {
-    if (o->output.empty() && o->hierarchy.empty() && o->png.empty() && o->ply.empty())
-      throw InputError("segment: nothing to do; give -o FILE.seg, --hierarchy, --png or --ply");
-    for (const std::string* path : {&o->output, &o->hierarchy, &o->png, &o->ply}) check_output_dir(*path);
+    if (o->output.empty() && o->hierarchy.empty() && o->png.empty() && o->ply.empty() && o->vtk.empty())
+      throw InputError("segment: nothing to do; give -o FILE.seg, --hierarchy, --png, --ply or --vtk");
+    for (const std::string* path : {&o->output, &o->hierarchy, &o->png, &o->ply, &o->vtk})
+      check_output_dir(*path);
     check_graph_options(o->input);
     check_face_order(o->input);
     if (!o->png.empty()) parse_size(o->picture.size);
@@ -194,6 +198,8 @@ Runner add_segment_command(CLI::App& app, const Context& ctx) {
       for (const std::int32_t l : labels) attributes.face_colors.push_back(label_color(l));
       write_mesh(o->ply, run.mesh(), attributes);
     }
+    if (!o->vtk.empty())
+      write_file_atomically(o->vtk, encode_mesh_vtp(run.mesh(), segmentation_mesh_data(run.result, labels)));
     log_step(ctx, "write", write_clock);
 
     if (!ctx.quiet) {

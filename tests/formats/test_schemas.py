@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""The CLI's JSON files against docs/formats/*.schema.json, and its .vtp mesh files parsed back.
+
+Run by ctest (test `formats.schemas`) as
+    /usr/bin/python3 tests/formats/test_schemas.py
+with REEBSHAPE_CLI (the built executable), REEBSHAPE_SOURCE_DIR and REEBSHAPE_WORK_DIR in the
+environment. Needs python3-jsonschema (scripts/setup installs it); exits 77 (skipped) without it.
+Separate from the Python bindings' tests (tests/python/): this only runs the executable.
+"""
+import copy
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import unittest
+import xml.etree.ElementTree as ET
+
+try:
+    import jsonschema
+except ImportError:
+    print("python3-jsonschema is not installed: skipped")
+    sys.exit(77)
+
+CLI = os.environ.get("REEBSHAPE_CLI", "build/reebshape")
+SOURCE = pathlib.Path(os.environ.get("REEBSHAPE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+WORK = pathlib.Path(os.environ.get("REEBSHAPE_WORK_DIR", "/tmp/reebshape-formats-test"))
+HUMAN = SOURCE / "data" / "human" / "human_man.obj"
+
+
+def cli(*args):
+    r = subprocess.run([CLI, "-q", *map(str, args)], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise AssertionError(f"reebshape {' '.join(map(str, args))}: exit {r.returncode}: {r.stderr}")
+
+
+def load(name):
+    with open(WORK / name) as f:
+        return json.load(f)
+
+
+def validator(name):
+    with open(SOURCE / "docs" / "formats" / f"{name}.schema.json") as f:
+        schema = json.load(f)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return jsonschema.Draft202012Validator(schema)
+
+
+class Outputs(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        WORK.mkdir(parents=True, exist_ok=True)
+        w = WORK
+        cli("generate", "cylinder", "-o", w / "cylinder.off", "--resolution", 8)
+        cli("generate", "components", "-o", w / "components.off", "--resolution", 8)
+        cli("generate", "necked-capsule", "-o", w / "necked.off", "--resolution", 8)
+        # The bundled human with the defaults.
+        cli("reeb", HUMAN, "-o", w / "human-reeb.json", "--vtk-mesh", w / "human-reeb.vtp")
+        cli("skeleton", HUMAN, "-o", w / "human-skeleton.json")
+        cli("segment", HUMAN, "-o", w / "human.seg", "--hierarchy", w / "human-seg.json", "--vtk", w / "human-seg.vtp")
+        # The optional keys: simplification, repairs, null values (unreached vertices), inside,
+        # requested_segments; boundaries and several components.
+        cli("reeb", w / "cylinder.off", "--simplify", "0.02", "--weld", "1e-9", "-o", w / "cylinder-reeb.json")
+        cli("reeb", w / "components.off", "--field", "dijkstra", "--sources", "0", "-o", w / "components-reeb.json",
+            "--vtk-mesh", w / "components-reeb.vtp")
+        cli("skeleton", w / "necked.off", "--check-inside", "-o", w / "necked-skeleton.json")
+        cli("skeleton", w / "components.off", "--field", "height", "--axis", "z", "--simplify", "0",
+            "-o", w / "components-skeleton.json")
+        cli("segment", w / "components.off", "--segments", "4", "-o", w / "components.seg",
+            "--hierarchy", w / "components-seg.json", "--vtk", w / "components-seg.vtp")
+        cls.schemas = {n: validator(n) for n in ("reebgraph-1", "skeleton-1", "segmentation-1")}
+
+    def check(self, schema, name):
+        doc = load(name)
+        errors = sorted(self.schemas[schema].iter_errors(doc), key=lambda e: list(e.absolute_path))
+        self.assertEqual([], [f"{'/'.join(map(str, e.absolute_path))}: {e.message}" for e in errors[:5]], name)
+        return doc
+
+    def test_reeb_graphs(self):
+        for name in ("human-reeb.json", "cylinder-reeb.json", "components-reeb.json"):
+            with self.subTest(name):
+                doc = self.check("reebgraph-1", name)
+                self.assertEqual(doc["loops"], len(doc["arcs"]) - len(doc["nodes"]) + doc["components"])
+        self.assertIn("simplification", load("cylinder-reeb.json"))
+        self.assertIn("repairs", load("cylinder-reeb.json")["mesh"])
+        self.assertIn("feature_points", load("human-reeb.json")["field"])
+        self.assertIn(None, [n["value"] for n in load("components-reeb.json")["nodes"]])
+        self.assertEqual(load("components-reeb.json")["components"], 3)
+
+    def test_skeletons(self):
+        for name in ("human-skeleton.json", "necked-skeleton.json", "components-skeleton.json"):
+            with self.subTest(name):
+                self.check("skeleton-1", name)
+        self.assertIn("inside", load("necked-skeleton.json"))
+        self.assertGreaterEqual(len(load("necked-skeleton.json")["constrictions"]), 1)
+        self.assertEqual(load("components-skeleton.json")["loops"], 1)  # the torus
+
+    def test_segmentations(self):
+        for name in ("human-seg.json", "components-seg.json"):
+            with self.subTest(name):
+                self.check("segmentation-1", name)
+        self.assertEqual(load("components-seg.json")["requested_segments"], 4)
+
+    def test_schemas_reject_what_the_format_forbids(self):
+        """The schemas are not vacuous: a wrong node type, a missing key, an extra key fail."""
+        v = self.schemas["reebgraph-1"]
+        doc = load("human-reeb.json")
+        for mutate in (lambda d: d["nodes"][0].update(type="peak"),
+                       lambda d: d["arcs"][0].pop("from"),
+                       lambda d: d["arcs"][0].update(colour=1),
+                       lambda d: d.update(format="reebshape.reebgraph/2"),
+                       lambda d: d["nodes"][0].update(position=[0, 0]),
+                       lambda d: d["field"].update(range=[0])):
+            bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(v.is_valid(bad))
+        bad = load("human-seg.json")
+        bad["segments"][0]["parent"] = -2
+        self.assertFalse(self.schemas["segmentation-1"].is_valid(bad))
+
+    def vtp(self, name):
+        root = ET.parse(WORK / name).getroot()
+        self.assertEqual(root.tag, "VTKFile")
+        self.assertEqual(root.get("type"), "PolyData")
+        piece = root.find("PolyData/Piece")
+        n, m = int(piece.get("NumberOfPoints")), int(piece.get("NumberOfPolys"))
+
+        def values(array):
+            return array.text.split() if array.text else []
+
+        points = piece.find("Points/DataArray")
+        self.assertEqual(points.get("NumberOfComponents"), "3")
+        self.assertEqual(len(values(points)), 3 * n)
+        polys = {a.get("Name"): values(a) for a in piece.findall("Polys/DataArray")}
+        self.assertEqual(len(polys["connectivity"]), 3 * m)
+        self.assertEqual([int(x) for x in polys["offsets"]], [3 * (t + 1) for t in range(m)])
+        self.assertLess(max(int(x) for x in polys["connectivity"]), n)
+        arrays = {}
+        for section, count in (("PointData", n), ("CellData", m)):
+            for a in piece.findall(f"{section}/DataArray"):
+                vals = values(a)
+                self.assertEqual(len(vals), count, a.get("Name"))
+                cast = float if a.get("type") == "Float64" else int
+                arrays[(section, a.get("Name"))] = [cast(x) for x in vals]
+        return n, m, arrays
+
+    def test_reeb_vtk_mesh(self):
+        for stem in ("human", "components"):
+            with self.subTest(stem):
+                doc = load(f"{stem}-reeb.json")
+                n, m, arrays = self.vtp(f"{stem}-reeb.vtp")
+                self.assertEqual((n, m), (doc["mesh"]["vertices"], doc["mesh"]["faces"]))
+                cell_arc, vertex_arc = arrays[("CellData", "arc")], arrays[("PointData", "arc")]
+                self.assertLessEqual(set(cell_arc), set(range(-1, len(doc["arcs"]))))
+                for arc in doc["arcs"]:  # the vertices of an arc's interior are those labelled with it
+                    self.assertEqual(vertex_arc.count(arc["id"]), arc["vertex_count"])
+                vertex_node = arrays[("PointData", "node")]
+                node_vertices = {nd["vertex"] for nd in doc["nodes"]}
+                self.assertEqual({v for v, nd in enumerate(vertex_node) if nd >= 0}, node_vertices)
+                for v in node_vertices:
+                    self.assertEqual(doc["nodes"][vertex_node[v]]["vertex"], v)
+                    self.assertEqual(vertex_arc[v], -1)
+                f = arrays[("PointData", "f")]
+                for node in doc["nodes"]:
+                    self.assertEqual(f[node["vertex"]], node["value"] if node["value"] is not None else 1.7976931348623157e308)
+
+    def test_segment_vtk_mesh(self):
+        for stem in ("human", "components"):
+            with self.subTest(stem):
+                doc = load(f"{stem}-seg.json")
+                n, m, arrays = self.vtp(f"{stem}-seg.vtp")
+                self.assertEqual(m, doc["mesh"]["faces"])
+                for level in doc["levels"]:
+                    labels = arrays[("CellData", f"level_{level['level']}")]
+                    self.assertEqual(set(labels), set(range(len(level["segments"]))))
+                with open(WORK / f"{stem}.seg") as f:
+                    written = [int(x) for x in f.read().split()]
+                if len(written) == m:  # one label per triangle (no polygons in the file)
+                    self.assertEqual(arrays[("CellData", "segment")], written)
+                self.assertIn(("PointData", "f"), arrays)
+                self.assertIn(("CellData", "arc"), arrays)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
