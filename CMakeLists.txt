@@ -143,5 +143,18 @@ set_property(TARGET reebshape PROPERTY INTERFACE_LINK_LIBRARIES ${_umbrella})
 # Without rendering the CLI leaves out its picture options (#if REEBSHAPE_HAVE_RENDER in apps/cli).
 target_compile_definitions(reebshape_cli PRIVATE REEBSHAPE_HAVE_RENDER=$<BOOL:${REEBSHAPE_RENDER}>)
 
+# The API reference (docs/Doxyfile), optional: `cmake --build <dir> --target docs` when Doxygen is
+# installed (Debian: doxygen). HTML in <dir>/docs/html, warnings in <dir>/docs/doxygen-warnings.txt.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/docs
+    COMMAND ${CMAKE_COMMAND} -E env REEBSHAPE_DOXYGEN_OUTPUT=${CMAKE_BINARY_DIR}/docs
+            ${DOXYGEN_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/Doxyfile
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "Doxygen: API reference in ${CMAKE_BINARY_DIR}/docs/html"
+    VERBATIM)
+endif()
+
 # cmake --install: headers, libraries, the CMake package and reebshape.pc (cmake/install.cmake).
 include(cmake/install.cmake)

@@ -1,4 +1,10 @@
-// The one exception type of reebshape, and its bad-input flavour.
+/// \file
+/// The one exception type of reebshape, Error, and its bad-input flavour, InputError.
+///
+/// Inputs: a message (and for the throw_* helpers a file and a line or byte offset).
+/// Outputs: none; the helpers throw InputError with the CLI's one-line message.
+/// Throws: InputError (throw_at_line, throw_at_byte, throw_input).
+/// Cost: that of formatting the message.
 #pragma once
 
 #include <cstdint>

@@ -1,9 +1,13 @@
-// Benchmark fixtures with a known answer: a capsule hand whose necks are known (constriction
-// detection) and shapes of named parts whose true part per face is known (segmentation). Built by
-// marching tetrahedra from signed distances (mesh/marching_tetrahedra.hpp).
-//
-// Inputs: a grid spacing. Outputs: meshes, and the truth (neck positions, part per face). Throws
-// Error on bad parameters. Cost: that of make_implicit_surface (0.15 to 0.3 s at 46k to 142k faces).
+/// \file
+/// Benchmark fixtures with a known answer: a capsule hand whose necks are known (constriction
+/// detection) and shapes of named parts whose true part per face is known (segmentation).
+///
+/// Built by marching tetrahedra from signed distances (mesh/marching_tetrahedra.hpp).
+///
+/// Inputs: a grid spacing.
+/// Outputs: meshes, and the truth (neck positions, part per face).
+/// Throws: Error on bad parameters.
+/// Cost: that of make_implicit_surface (0.15 to 0.3 s at 46k to 142k faces).
 #pragma once
 
 #include <cstdint>

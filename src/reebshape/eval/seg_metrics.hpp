@@ -1,10 +1,18 @@
-// The metrics of the Princeton 3D Mesh Segmentation Benchmark: Chen, Golovinskiy, Funkhouser,
-// "A Benchmark for 3D Mesh Segmentation", ACM SIGGRAPH 2009 (section 4). Definitions, weights, edge
-// cases and how they compare with the benchmark's own code (segEval): docs/segmentation_metrics.md.
-//
-// A segmentation is one int32 label per face of the mesh (any values, not necessarily contiguous; the
-// benchmark's .seg files are 0-based); a segment is the set of faces sharing a label (connected or
-// not, as in the benchmark's files). Every metric is an error: 0 for identical segmentations.
+/// \file
+/// The metrics of the Princeton 3D Mesh Segmentation Benchmark (Chen, Golovinskiy, Funkhouser, 2009).
+///
+/// "A Benchmark for 3D Mesh Segmentation", ACM SIGGRAPH 2009 (section 4): Rand Index, global and
+/// local consistency errors, Hamming distance and cut discrepancy. Definitions, weights, edge cases
+/// and how they compare with the benchmark's own code (segEval): docs/segmentation_metrics.md.
+/// A segmentation is one int32 label per face of the mesh (any values, not necessarily contiguous; the
+/// benchmark's .seg files are 0-based); a segment is the set of faces sharing a label (connected or
+/// not, as in the benchmark's files). Every metric is an error: 0 for identical segmentations.
+///
+/// Inputs: a mesh, its topology, a candidate and one or more reference labellings.
+/// Outputs: SegmentationScores, or their means (AveragedScores).
+/// Throws: InputError when a labelling's size is not the face count.
+/// Cost: O(F) per pair for the region metrics (a sparse contingency table); cut discrepancy adds a
+/// Dijkstra sweep per segmentation (compute_segmentation_cut: computed once and reused).
 #pragma once
 
 #include <cstddef>

@@ -1,12 +1,17 @@
-// Concavity at a scale: the most concave principal curvature of the curvature tensor integrated over
-// a ball, from the edges' dihedral angles (Cohen-Steiner and Morvan, "Restricted Delaunay
-// triangulations and normal cycle", SoCG 2003). Robust on the slivers of CAD exports, where
-// per-vertex cotan curvature is not; it reads a rounded fillet as the same crease as a sharp edge,
-// and a limb's root (concave along the limb, convex around it) as concave, which the mean
-// curvature does not. The segmentation's crease cuts (segment/creases.hpp) flood it.
-//
-// Inputs: mesh, topology, the ball's radius. Output: one value per face. Throws Error when the
-// radius is not positive. Cost: O(F x faces in a ball), in parallel over the vertices.
+/// \file
+/// Concavity at a scale, per face: the most concave principal curvature of the curvature tensor
+/// integrated over a ball (Cohen-Steiner and Morvan, 2003).
+///
+/// From the edges' dihedral angles ("Restricted Delaunay triangulations and normal cycle", SoCG
+/// 2003). Robust on the slivers of CAD exports, where per-vertex cotan curvature is not; it reads a
+/// rounded fillet as the same crease as a sharp edge, and a limb's root (concave along the limb,
+/// convex around it) as concave, which the mean curvature does not. The segmentation's crease cuts
+/// (segment/creases.hpp) flood it.
+///
+/// Inputs: mesh, topology, the ball's radius.
+/// Outputs: one value per face (and optionally the dihedral angle per edge).
+/// Throws: Error when the radius is not positive.
+/// Cost: O(F x faces in a ball), in parallel over the vertices.
 #pragma once
 
 #include <vector>

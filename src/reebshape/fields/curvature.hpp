@@ -1,5 +1,20 @@
-// Discrete curvatures per vertex: Gaussian (angle defect) and mean (cotangent Laplacian), both
-// over the mixed Voronoi area; and the multi-scale curvature index of a sphere blown at a point.
+/// \file
+/// Discrete curvatures per vertex (Meyer, Desbrun, Schröder, Barr, 2003) and the multi-scale
+/// curvature index of a sphere blown at a point (Mortara et al., 2004).
+///
+/// Gaussian (angle defect) and mean (cotangent Laplacian) curvature, both over the mixed Voronoi
+/// area; the curvature index of a sphere of radius r centred on the surface, from the exact length of
+/// its intersection curves. Conventions, the index's formula and its measured values on known
+/// surfaces: the two sections below.
+///
+/// Inputs: a mesh (any: degenerate faces, non-manifold parts, unreferenced vertices), its topology;
+/// for the index a radius and a point (vertex, or point of a face).
+/// Outputs: per-vertex arrays (VertexCurvatures, all finite), CurvatureIndexSample per query,
+/// CurvatureIndexResult per vertex.
+/// Throws: InputError on a bad radius, vertex or face id or a non-finite point; Error when a given
+/// topology does not fit the mesh.
+/// Cost: O(V + F) for the curvatures; O(faces of the piece inside the ball) per index query, in
+/// parallel over the vertices for curvature_index.
 #pragma once
 
 #include <cstdint>

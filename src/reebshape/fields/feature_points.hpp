@@ -1,5 +1,15 @@
-// Feature points: the shape's extremities (finger tips, feet, head, tail), found automatically,
-// and f = geodesic distance to the closest one, the Morse function of deformation and segmentation.
+/// \file
+/// Feature points: the shape's extremities (finger tips, feet, head, tail), found automatically,
+/// and f = geodesic distance to the closest one (Tierny, Vandeborre, Daoudi, 2006).
+///
+/// f is the Morse function of deformation and segmentation. Method and departures: FeaturePointParams.
+///
+/// Inputs: mesh, its topology, a heat solver built on them, FeaturePointParams.
+/// Outputs: FeaturePoints (sorted by component, then vertex id; the diameter's ends per component);
+/// the distance field normalized to [0, 1] per component.
+/// Throws: InputError when a radius is not a fraction in [0, 1].
+/// Cost: per component, a handful of heat-method queries (two solves each) and bounded Dijkstra
+/// balls around the candidate maxima.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,13 @@
-// Graph distance along mesh edges: the cheap approximation of the geodesic distance.
+/// \file
+/// Graph distance along mesh edges (Dijkstra, 1959): the cheap approximation of the geodesic distance.
+///
+/// Inputs: mesh, topology (its vertex_vertices), source vertex ids.
+/// Outputs: per vertex, the shortest path length along edges to the nearest source; +infinity
+/// where no source is connected.
+/// Throws: InputError naming the id and the vertex count if a source is out of range; Error when
+/// the topology is not the mesh's.
+/// Cost: O(E log V); dijkstra_sweep only visits the vertices within its radius (or that new
+/// sources take over).
 #pragma once
 
 #include <cmath>

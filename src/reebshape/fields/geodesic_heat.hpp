@@ -1,4 +1,15 @@
-// Geodesic distance by the heat method, with a reusable factorization.
+/// \file
+/// Geodesic distance by the heat method, with a reusable factorization (Crane, Weischedel,
+/// Wardetzky, 2013).
+///
+/// Method, conventions of the result and measured accuracy: HeatGeodesicSolver.
+///
+/// Inputs: a mesh, its topology, HeatGeodesicParams; per query, source vertex ids.
+/// Outputs: per vertex, the approximate geodesic distance to the nearest source (sources exactly 0;
+/// +infinity where no source is connected).
+/// Throws: InputError on a source id out of range; Error if a factorization fails.
+/// Cost: two sparse Cholesky factorizations at construction (three with boundaries), then two or
+/// three back-substitutions and two passes over the faces per query.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,10 @@
-// Height function: the simplest Morse function on a surface (generic directions only).
+/// \file
+/// Height function: the simplest Morse function on a surface (generic directions only).
+///
+/// Inputs: a mesh (its positions), a direction.
+/// Outputs: per vertex, dot(position, direction / |direction|).
+/// Throws: InputError if the direction is zero or not finite.
+/// Cost: O(V).
 #pragma once
 
 #include <vector>

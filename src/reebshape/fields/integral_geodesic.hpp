@@ -1,4 +1,12 @@
-// The integral geodesic function of Hilaga et al.: small at the shape's centre, large at its ends.
+/// \file
+/// The integral geodesic function: small at the shape's centre, large at its ends (Hilaga,
+/// Shinagawa, Kohmura, Kunii, 2001).
+///
+/// Inputs: a mesh, its topology, a heat solver built on them, the number of base vertices.
+/// Outputs: IntegralGeodesic (the field normalized to [0, 1] per component, the raw sums, the base
+/// vertices and their Voronoi areas).
+/// Throws: InputError when no base vertex is asked for.
+/// Cost: one heat-method query per base vertex (100 by default), plus Dijkstra farthest point sampling.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,12 @@
-// Intrinsic Delaunay triangulation by edge flips on the edge-length metric.
+/// \file
+/// Intrinsic Delaunay triangulation by edge flips on the edge-length metric (Fisher, Springborn,
+/// Schröder, Bobenko, 2007).
+///
+/// Inputs: a mesh, its topology, IntrinsicDelaunayParams.
+/// Outputs: a LengthTriangulation of the same vertices and surface (as many faces; face f is
+/// generally not the mesh's face f), and optionally a report of the flips.
+/// Throws: nothing (the flip count is capped against round-off).
+/// Cost: O(E) plus O(1) per flip (a stack of edges to check), at most max_flips_per_edge x E flips.
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,12 @@
-// Cotangent Laplacian, lumped mass and the per-face gradient data of a triangulation given by
-// edge lengths (so the same code serves the mesh and its intrinsic Delaunay triangulation).
+/// \file
+/// Cotangent Laplacian, lumped mass and the per-face gradient data of a triangulation given by edge
+/// lengths (Pinkall and Polthier, 1993), so the same code serves the mesh and its intrinsic
+/// Delaunay triangulation.
+///
+/// Inputs: a LengthTriangulation (a mesh's own metric, or intrinsic_delaunay's) and CotanParams.
+/// Outputs: CotanOperators (stiffness, mass, used faces, gradient data).
+/// Throws: nothing (degenerate faces are skipped, not clamped).
+/// Cost: O(V + F).
 #pragma once
 
 #include <Eigen/SparseCore>

@@ -1,4 +1,11 @@
-// A per-vertex scalar field with the total order later steps rely on.
+/// \file
+/// A per-vertex scalar field with the total order later steps rely on (simulation of simplicity:
+/// Edelsbrunner and Mücke, 1990).
+///
+/// Inputs: a name and one value per vertex.
+/// Outputs: ScalarField (values and ranks; no two vertices compare equal).
+/// Throws: Error if a value is NaN.
+/// Cost: O(n log n).
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,14 @@
-// Comma-separated tables (the benchmark's nseg.csv, classes.csv): the one CSV reader of reebshape.
-// Cells are split at commas (no quoting: these files have none), trailing spaces and CRs trimmed;
-// blank lines and lines starting with '#' are skipped. Throws InputError("file: cannot open").
+/// \file
+/// Comma-separated tables (the benchmark's nseg.csv, classes.csv): the one CSV reader of reebshape.
+///
+/// Cells are split at commas (no quoting: these files have none), trailing spaces and CRs trimmed;
+/// blank lines and lines starting with '#' are skipped.
+///
+/// Inputs: a file, or text and a name for messages.
+/// Outputs: CsvTable (rows with their line numbers).
+/// Throws: InputError("file: cannot open"), and InputError("file:1: no column named ...") from
+/// CsvTable::column.
+/// Cost: linear in the text.
 #pragma once
 
 #include <cstddef>

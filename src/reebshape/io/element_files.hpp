@@ -1,4 +1,11 @@
-// Per-vertex scalar files (one value per line) and per-face label files (.seg, one integer per line).
+/// \file
+/// Per-vertex scalar files (one value per line) and per-face label files (.seg, one integer per line).
+///
+/// Inputs: a path (or bytes and a name) and the expected count; for the writers the values.
+/// Outputs: the values read, or the file written atomically (write_file_atomically).
+/// Throws: InputError ("file:line: what") on a malformed line, a non-finite value or a count other
+/// than the expected one; Error when a write fails.
+/// Cost: linear in the file.
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,10 @@
-// The Reeb graph for other tools: Graphviz DOT (`dot -Tpng`) and legacy VTK POLYDATA (ParaView).
-//
-// Inputs: the graph, and for VTK the mesh and the graph's embedding (embed_reeb_graph). Output: the
-// file's text. Throws nothing. Cost: linear in the graph (and its embedding).
+/// \file
+/// The Reeb graph for other tools: Graphviz DOT (`dot -Tpng`) and legacy VTK POLYDATA (ParaView).
+///
+/// Inputs: the graph, and for VTK the mesh and the graph's embedding (embed_reeb_graph).
+/// Outputs: the file's text.
+/// Throws: nothing.
+/// Cost: linear in the graph (and its embedding).
 #pragma once
 
 #include <array>

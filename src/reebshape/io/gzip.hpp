@@ -1,4 +1,6 @@
-// gzip streams (RFC 1952) in memory, through zlib.
+/// \file
+/// Internal to the io module (its readers and writers; tests and fuzz targets call it too): gzip
+/// streams (RFC 1952) in memory, through zlib.
 #pragma once
 
 #include <string>

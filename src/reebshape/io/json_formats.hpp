@@ -1,14 +1,19 @@
-// The versioned JSON formats of reebshape's results, written from the pipeline's results:
-//   reebshape.reebgraph/1     the Reeb graph (nodes, arcs, loops, critical points, simplification)
-//   reebshape.skeleton/1      the enhanced skeleton (arcs with contour samples and g, constrictions,
-//                             joints, bones)
-//   reebshape.segmentation/1  the segmentation hierarchy (levels, segments, cuts)
-// Schemas: docs/formats/*.schema.json. The CLI's -o/--hierarchy files and the Python module's
-// to_json() are these documents, byte for byte (dump(1)).
-//
-// Inputs: the mesh, where it came from (MeshSource), the parameters and the result of a pipeline
-// run that reached the format's stage. Output: a JSON document. Throws Error when the result
-// lacks the stage. Cost: linear in the result's size.
+/// \file
+/// Writers of the versioned JSON formats of reebshape's results, from the pipeline's results.
+///
+/// - reebshape.reebgraph/1: the Reeb graph (nodes, arcs, loops, critical points, simplification);
+/// - reebshape.skeleton/1: the enhanced skeleton (arcs with contour samples and g, constrictions,
+///   joints, bones);
+/// - reebshape.segmentation/1: the segmentation hierarchy (levels, segments, cuts).
+///
+/// Schemas: `docs/formats/*.schema.json`. The CLI's -o/--hierarchy files and the Python module's
+/// to_json() are these documents, byte for byte (dump(1)).
+///
+/// Inputs: the mesh, where it came from (MeshSource), the parameters and the result of a pipeline
+/// run that reached the format's stage.
+/// Outputs: a JSON document.
+/// Throws: Error when the result lacks the stage.
+/// Cost: linear in the result's size.
 #pragma once
 
 #include <string>

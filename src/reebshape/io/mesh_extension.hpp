@@ -1,4 +1,5 @@
-// Internal to the io module: which mesh format a path's extension names (".off", ".ply.gz", ...).
+/// \file
+/// Internal to the io module: which mesh format a path's extension names (".off", ".ply.gz", ...).
 #pragma once
 
 #include <filesystem>

@@ -37,7 +37,7 @@ struct VtkMeshData {
   std::vector<VtkLabels> cell_labels;
 };
 
-/// <VTKFile type="PolyData">: Points (Float64 x 3), Polys (Int64 connectivity and offsets),
+/// `<VTKFile type="PolyData">`: Points (Float64 x 3), Polys (Int64 connectivity and offsets),
 /// PointData (point_scalars then point_labels), CellData (cell_scalars then cell_labels).
 std::string encode_mesh_vtp(const Mesh& mesh, const VtkMeshData& data);
 

@@ -1,5 +1,6 @@
-// Internal to the io module: an append-only byte buffer with fast number formatting
-// (std::to_chars: shortest round-trip form for doubles). Not zero-initialised, unlike std::string.
+/// \file
+/// Internal to the io module: an append-only byte buffer with fast number formatting
+/// (std::to_chars: shortest round-trip form for doubles). Not zero-initialised, unlike std::string.
 #pragma once
 
 #include <charconv>

@@ -1,4 +1,11 @@
-// Mesh readers: OFF, OBJ, PLY (ascii, binary little/big endian), STL (ascii, binary); .gz transparent.
+/// \file
+/// Mesh readers: OFF, OBJ, PLY (ascii, binary little/big endian), STL (ascii, binary); .gz transparent.
+///
+/// Inputs: a path (the reader is chosen by extension), or bytes and a name for messages.
+/// Outputs: LoadedMesh (the mesh, polygons fan-triangulated in file order, its format, whether it
+/// was gzipped).
+/// Throws: InputError ("file:line: what" or "file: byte N: what") on any malformed input.
+/// Cost: linear in the file (one pass; buffers reserved up front).
 #pragma once
 
 #include <filesystem>
@@ -41,10 +48,12 @@ std::string mesh_stem(const std::filesystem::path& path);
 /// The whole file in memory, gunzipped when it ends in .gz. Throws InputError if unreadable.
 std::string read_file_bytes(const std::filesystem::path& path);
 
-// Parsers over an in-memory buffer; `name` is used in error messages. The fuzz targets call these.
+/// Parsers over an in-memory buffer; `name` is used in error messages. The fuzz targets call these.
+///@{
 Mesh parse_off(std::string_view bytes, const std::string& name);
 Mesh parse_obj(std::string_view bytes, const std::string& name);
 Mesh parse_ply(std::string_view bytes, const std::string& name, MeshFormat* format = nullptr);
 Mesh parse_stl(std::string_view bytes, const std::string& name, MeshFormat* format = nullptr);
+///@}
 
 }  // namespace reebshape

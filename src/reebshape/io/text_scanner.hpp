@@ -1,5 +1,6 @@
-// Internal to the io module: a line-aware cursor over a text buffer, number parsing with fast_float
-// and std::from_chars-like integer parsing, and helpers shared by the readers' error messages.
+/// \file
+/// Internal to the io module: a line-aware cursor over a text buffer, number parsing with fast_float
+/// and std::from_chars-like integer parsing, and helpers shared by the readers' error messages.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,13 @@
-// Mesh writers (OFF, OBJ, binary PLY) and the atomic file write every output goes through.
+/// \file
+/// Mesh writers (OFF, OBJ, binary PLY) and the atomic file write every output goes through.
+///
+/// Inputs: a path (the format is chosen by extension, optionally .gz), a mesh and optional
+/// per-vertex and per-face attributes.
+/// Outputs: the file, written atomically (it appears complete or not at all), or its bytes
+/// (encode_off, encode_obj, encode_ply).
+/// Throws: Error if an attribute's size does not match the mesh, an index is out of range, a value
+/// is not finite or the write fails; InputError for an unknown extension.
+/// Cost: linear in the mesh.
 #pragma once
 
 #include <array>

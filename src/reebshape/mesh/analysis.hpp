@@ -1,4 +1,12 @@
-// Validation report of a mesh: counts and locations of everything worth knowing.
+/// \file
+/// Validation report of a mesh: counts and locations of everything worth knowing, and the bounds,
+/// areas and winding numbers (Jacobson, Kavan, Sorkine-Hornung, 2013) other stages ask for.
+///
+/// Inputs: a mesh and its topology (compute_topology).
+/// Outputs: MeshReport (counts, per-component Euler characteristic, genus, orientability, area,
+/// volume, example ids of each problem).
+/// Throws: nothing on any mesh that compute_topology accepted.
+/// Cost: O(V + F), plus sorting the candidate duplicate faces; winding_number is O(F) per point.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,10 @@
-// The one colour type of the library: pictures (render) and coloured mesh files (io) share it.
+/// \file
+/// The one colour type of the library: pictures (render) and coloured mesh files (io) share it.
+///
+/// Inputs: none.
+/// Outputs: Color, 8-bit sRGB.
+/// Throws: nothing.
+/// Cost: none (a type).
 #pragma once
 
 #include <array>

@@ -1,5 +1,14 @@
-// Test surfaces with exactly known invariants, at any resolution. Orientable ones are oriented
-// outward (counter-clockwise seen from outside; the disk faces +z). Invalid parameters throw Error.
+/// \file
+/// Test surfaces with exactly known invariants, at any resolution (spheres, tori, genus-g plates,
+/// cylinders, disks, Möbius strips, non-manifold fans, surfaces of revolution with known necks).
+///
+/// Orientable ones are oriented outward (counter-clockwise seen from outside; the disk faces +z).
+///
+/// Inputs: resolutions and sizes.
+/// Outputs: meshes whose counts, Euler characteristic, genus, area and volume are stated per
+/// function.
+/// Throws: Error on invalid parameters.
+/// Cost: linear in the faces made.
 #pragma once
 
 #include <functional>

@@ -1,9 +1,11 @@
-// A polygonizer of implicit surfaces (marching tetrahedra), for test shapes built from signed
-// distances (the part shapes of eval/part_shapes.hpp, the capsule hand).
-//
-// Inputs: a signed distance (negative inside), a box and a grid spacing. Output: a closed
-// edge-manifold triangle mesh. Throws Error on bad parameters or a non-finite sdf. Cost: one sdf
-// evaluation per grid point, O(grid points) memory for one slab of values.
+/// \file
+/// A polygonizer of implicit surfaces (marching tetrahedra), for test shapes built from signed
+/// distances (the part shapes of eval/part_shapes.hpp, the capsule hand).
+///
+/// Inputs: a signed distance (negative inside), a box and a grid spacing.
+/// Outputs: a closed edge-manifold triangle mesh.
+/// Throws: Error on bad parameters or a non-finite sdf.
+/// Cost: one sdf evaluation per grid point, O(grid points) memory for one slab of values.
 #pragma once
 
 #include <functional>

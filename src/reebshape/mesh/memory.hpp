@@ -1,4 +1,6 @@
-// Allocation helpers for big buffers that are filled right after allocation (mesh and io).
+/// \file
+/// Internal to the mesh and io modules (namespace detail): allocation helpers for big buffers that are
+/// filled right after allocation, with transparent huge pages.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,11 @@
-// The triangle mesh: positions and triangles in the file's order.
+/// \file
+/// The triangle mesh: positions and triangles in the file's order, with the map from triangles to
+/// the source file's polygons.
+///
+/// Inputs: none (a value type; add_polygon appends a polygon as a fan).
+/// Outputs: Mesh.
+/// Throws: nothing (no invariant beyond index range is assumed).
+/// Cost: add_polygon is O(polygon size).
 #pragma once
 
 #include <array>

@@ -1,4 +1,10 @@
-// Area-weighted vertex normals: the one vertex-normal routine of the library.
+/// \file
+/// Area-weighted vertex normals (Max, 1999): the one vertex-normal routine of the library.
+///
+/// Inputs: a mesh, and optionally a sliver tolerance and one sign per face.
+/// Outputs: per vertex, the sum of its faces' doubled-area normals, or that sum made unit length.
+/// Throws: Error when face_sign is given with a size other than the face count.
+/// Cost: O(F), summed in face order (the same bits whatever the thread count).
 #pragma once
 
 #include <span>

@@ -1,9 +1,13 @@
-// Face labels between triangles and the source file's polygons. Label files (.seg) hold one label
-// per source polygon, in file order (the Princeton benchmark's convention); algorithms label
-// triangles. These two functions are the only conversions.
-//
-// Inputs: the mesh (its triangle → polygon map) and labels. Outputs: labels of the other kind.
-// Throws: Error when the label count does not match. Cost: O(triangles).
+/// \file
+/// Face labels between triangles and the source file's polygons.
+///
+/// Label files (.seg) hold one label per source polygon, in file order (the Princeton benchmark's
+/// convention); algorithms label triangles. These two functions are the only conversions.
+///
+/// Inputs: the mesh (its triangle → polygon map) and labels.
+/// Outputs: labels of the other kind.
+/// Throws: Error when the label count does not match.
+/// Cost: O(triangles).
 #pragma once
 
 #include <cstdint>

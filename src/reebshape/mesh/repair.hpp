@@ -1,4 +1,12 @@
-// Explicit, opt-in repairs. Each is reported with counts; none runs unless asked.
+/// \file
+/// Explicit, opt-in repairs of a mesh: weld, drop degenerate and duplicate faces, orient, drop
+/// unreferenced vertices. Each is reported with counts; none runs unless asked.
+///
+/// Inputs: a mesh and RepairParams.
+/// Outputs: the repaired mesh (the input is untouched) and a RepairReport (counts, per face its
+/// origin, per input vertex its new id).
+/// Throws: Error on an out-of-range vertex id or a negative / non-finite weld_epsilon.
+/// Cost: O(n log n) (welding and the duplicate test sort; orientation computes a topology).
 #pragma once
 
 #include <cstdint>

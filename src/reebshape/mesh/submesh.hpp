@@ -1,4 +1,11 @@
-// The sub-mesh made of a subset of the faces: what a segment, a band or a chart is cut out as.
+/// \file
+/// The sub-mesh made of a subset of the faces: what a segment, a band or a chart is cut out as.
+///
+/// Inputs: a mesh and face ids.
+/// Outputs: a mesh over the vertices those faces use (in increasing id), optionally each vertex's
+/// id in the input.
+/// Throws: Error on a face id out of range.
+/// Cost: O(V + faces).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,12 @@
-// Combinatorial topology of a triangle mesh, built on demand, robust to non-manifold input.
+/// \file
+/// Combinatorial topology of a triangle mesh: edges, adjacency, boundary loops, components,
+/// non-manifold elements and orientation, robust to non-manifold input.
+///
+/// Inputs: a triangle mesh (any: degenerate faces, non-manifold edges and vertices, several
+/// components).
+/// Outputs: Topology (conventions: see the struct).
+/// Throws: Error when a vertex id is out of range (the readers check, so this is a bug guard).
+/// Cost: O(n log n) (the edges are sorted).
 #pragma once
 
 #include <array>

@@ -1,11 +1,11 @@
-// Disjoint sets over 0..n-1 (Tarjan, "Efficiency of a good but not linear set union algorithm",
-// JACM 1975; path halving: Tarjan & van Leeuwen, JACM 1984). The one union-find of the library:
-// internal helper, not installed API.
-//
-// Two forms. The free functions work on a parent array the caller owns (parent[x] == x at a
-// root): for scratch buffers reused across many small problems (the faces around one vertex),
-// and for forests where the caller decides which root survives a merge (a region merged *into*
-// another). The class owns its arrays and unites by size. find is amortized O(α(n)) either way.
+/// \file
+/// Internal to the library (namespace detail): disjoint sets over 0..n-1 (Tarjan, 1975; path
+/// halving: Tarjan and van Leeuwen, 1984), the one union-find of the library.
+///
+/// Two forms. The free functions work on a parent array the caller owns (parent[x] == x at a
+/// root): for scratch buffers reused across many small problems (the faces around one vertex),
+/// and for forests where the caller decides which root survives a merge (a region merged *into*
+/// another). The class owns its arrays and unites by size. find is amortized O(α(n)) either way.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,10 @@
-// A plain 3D vector of doubles with the few operations geometry code needs.
+/// \file
+/// A plain 3D vector of doubles with the few operations geometry code needs.
+///
+/// Inputs: Vec3 values and scalars.
+/// Outputs: Vec3 values, dot products and norms.
+/// Throws: nothing.
+/// Cost: O(1) per operation.
 #pragma once
 
 #include <cmath>

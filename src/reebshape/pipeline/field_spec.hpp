@@ -1,12 +1,14 @@
-// A typed specification of the Morse function f, and its computation: what `--field features`,
-// `height --axis 0,0,1`, `geodesic --sources 3,7` or a file of values mean, for the CLI, the
-// Python module and the viewer alike (one parser, one set of defaults).
-//
-// Inputs: a mesh, its topology, a FieldSpec. Outputs: ComputedField (the ScalarField with its
-// total order, the feature points when they were computed, details for reports).
-// Throws: InputError on bad parameters (unknown type, axis, out-of-range sources, a wrong number
-// of given values, non-finite given values); Error when a computed field has a NaN.
-// Cost: that of the field (heat method: one factorization, then two solves per query).
+/// \file
+/// A typed specification of the Morse function f, and its computation: what `--field features`,
+/// `height --axis 0,0,1`, `geodesic --sources 3,7` or a file of values mean, for the CLI, the
+/// Python module and the viewer alike (one parser, one set of defaults).
+///
+/// Inputs: a mesh, its topology, a FieldSpec.
+/// Outputs: ComputedField (the ScalarField with its total order, the feature points when they were
+/// computed, details for reports).
+/// Throws: InputError on bad parameters (unknown type, axis, out-of-range sources, a wrong number
+/// of given values, non-finite given values); Error when a computed field has a NaN.
+/// Cost: that of the field (heat method: one factorization, then two solves per query).
 #pragma once
 
 #include <cstdint>

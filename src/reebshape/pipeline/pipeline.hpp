@@ -1,14 +1,16 @@
-// The pipeline of reebshape, with one set of defaults: mesh → topology → field f → critical
-// points → Reeb graph → simplification → enhanced skeleton E(f, g) → segmentation. The CLI, the
-// Python module and the viewer call this and only parse, call and print.
-//
-// Inputs: a triangle mesh (any: boundaries, non-manifold, several components), PipelineParams,
-// the last stage wanted. Outputs: PipelineResult, which keeps every stage's result (the graph the
-// skeleton was built on, the skeleton the segmentation was cut from), so callers query one run.
-// Throws: InputError on bad input (a mesh with no usable face, bad field parameters); Error on
-// an internal failure (e.g. a factorization that fails).
-// Cost: dominated by the field (the heat method's factorizations for `features`), then the
-// skeleton's contour measures; the Reeb graph is O(n log n).
+/// \file
+/// The pipeline of reebshape, with one set of defaults: mesh → topology → field f → critical
+/// points → Reeb graph → simplification → enhanced skeleton E(f, g) → segmentation. The CLI, the
+/// Python module and the viewer call this and only parse, call and print.
+///
+/// Inputs: a triangle mesh (any: boundaries, non-manifold, several components), PipelineParams,
+/// the last stage wanted.
+/// Outputs: PipelineResult, which keeps every stage's result (the graph the skeleton was built on,
+/// the skeleton the segmentation was cut from), so callers query one run.
+/// Throws: InputError on bad input (a mesh with no usable face, bad field parameters); Error on
+/// an internal failure (e.g. a factorization that fails).
+/// Cost: dominated by the field (the heat method's factorizations for `features`), then the
+/// skeleton's contour measures; the Reeb graph is O(n log n).
 #pragma once
 
 #include <functional>

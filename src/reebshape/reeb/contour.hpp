@@ -1,4 +1,10 @@
-// One contour (a connected component of a level set), traced exactly from a seed edge.
+/// \file
+/// One contour (a connected component of a level set), traced exactly from a seed edge.
+///
+/// Inputs: mesh, topology, field, a seed (ContourSeed from the Reeb sweep) and a level.
+/// Outputs: Contour (its points on the crossed edges, closed or not, length, centroid, fan area).
+/// Throws: Error if the seed does not cross that level.
+/// Cost: O(its size).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,6 @@
-// Derived parts of a ReebGraph shared by its construction and its simplification (internal).
+/// \file
+/// Internal to the reeb module: derived parts of a ReebGraph shared by its construction and its
+/// simplification.
 #pragma once
 
 #include "reebshape/fields/scalar_field.hpp"

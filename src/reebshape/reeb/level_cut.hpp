@@ -1,4 +1,12 @@
-// Exact cuts of a mesh along level sets of a PL function, and the Reeb charts built on them.
+/// \file
+/// Exact cuts of a mesh along level sets of a PL function, and the Reeb charts built on them.
+///
+/// Inputs: a mesh, its topology, per-vertex values (or a field and its Reeb graph) and levels.
+/// Outputs: LevelCut (the refined mesh, its values, each triangle's origin face and band), or one
+/// ReebChart per arc (the arc's region cut out along the level sets of its end nodes).
+/// Throws: InputError on a NaN value or a non-finite level; Error when the inputs do not fit the
+/// mesh (or a re-sweep disagrees with the graph).
+/// Cost: O(V log L + E + F + new elements) for the cut; the charts add one Reeb sweep.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,18 @@
-// The Reeb graph of a piecewise-linear function on a triangle mesh: exact, augmented.
+/// \file
+/// The Reeb graph of a piecewise-linear function on a triangle mesh, exact and augmented
+/// (Cole-McLaughlin, Edelsbrunner, Harer, Natarajan, Pascucci, 2003).
+///
+/// A contour-tracking sweep with union-find, on any simplicial 2-complex; multi-saddles are unfolded
+/// into chains of simple nodes. Algorithm and departures: docs/reeb_graph.md.
+///
+/// Inputs: a mesh (any: non-manifold, with boundaries, non-orientable, several components), its
+/// topology, a ScalarField; optionally contour queries answered during the sweep.
+/// Outputs: ReebGraph (nodes, arcs, per-vertex and per-face arcs, arc areas, components); the
+/// critical points of the PL field (Banchoff, 1967).
+/// Throws: Error if the field's size differs from the vertex count, on a query outside the mesh or at
+/// a non-finite level, and (check_same_sweep) when a re-sweep does not give the same graph.
+/// Cost: O(n log n + the smaller sides' sizes at split candidates): O(n s) at worst for s such
+/// vertices on adversarial inputs; measured in docs/benchmarks.md.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,13 @@
-// Simplification of a Reeb graph by persistence and by area, the augmentation following.
+/// \file
+/// Simplification of a Reeb graph by persistence and by area, the augmentation following (leaf
+/// pruning after Carr, Snoeyink, van de Panne, 2004).
+///
+/// Inputs: a Reeb graph, its field, ReebSimplifyParams (persistence and area thresholds as
+/// fractions of each component's range and area; loops on request).
+/// Outputs: ReebSimplification (the simplified graph, augmentation included, and where every old
+/// arc went).
+/// Throws: InputError when a threshold is negative or not a number.
+/// Cost: O(V + F + arcs log arcs).
 #pragma once
 
 #include <cstdint>

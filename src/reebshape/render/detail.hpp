@@ -1,4 +1,5 @@
-// Internals of the render module shared by its .cpp files (not installed, not for other modules).
+/// \file
+/// Internal to the render module: what its .cpp files share (not installed, not for other modules).
 #pragma once
 
 #include <cairo.h>

@@ -1,5 +1,13 @@
-// 2D line plots drawn with cairo: "g against f" along the arcs of an enhanced topological skeleton
-// (f the Morse function on the x axis, g a measure of the contours on the y axis).
+/// \file
+/// 2D line plots drawn with cairo: "g against f" along the arcs of an enhanced topological skeleton
+/// (f the Morse function on the x axis, g a measure of the contours on the y axis).
+///
+/// Inputs: PlotParams (series, markers, vertical lines, labels, ranges, size).
+/// Outputs: an Image (render_plot), an SVG document (render_plot_svg), or the frame that maps data
+/// to pixels (plot_frame).
+/// Throws: Error on sizes outside 16..8192, a series whose x and y differ in length, infinite range
+/// bounds and given ranges with min >= max.
+/// Cost: linear in the points drawn, plus cairo's rasterization of width x height pixels.
 #pragma once
 
 #include <limits>
@@ -69,7 +77,7 @@ inline PlotPixel plot_to_pixel(const PlotFrame& frame, double x, double y) {
 Image render_plot(const PlotParams& params);
 
 /// The same plot as an SVG document (1 user unit = 1 pixel). Cairo draws text as glyph outlines, so
-/// the title is also stored as the document's <title> element.
+/// the title is also stored as the document's `<title>` element.
 std::string render_plot_svg(const PlotParams& params);
 
 }  // namespace reebshape

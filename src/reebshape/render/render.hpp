@@ -1,4 +1,11 @@
-// Offscreen pictures of meshes: Embree ray casting for the surface, cairo for overlays and legend.
+/// \file
+/// Offscreen pictures of meshes: Embree ray casting for the surface, cairo for overlays and legend.
+///
+/// Inputs: a mesh and RenderParams (view, size, per-vertex scalar or per-face labels, overlays).
+/// Outputs: an RGBA Image (encode_png makes the PNG bytes); colormap and label colours.
+/// Throws: Error on bad sizes (16..8192), on per-element arrays whose size differs from the mesh,
+/// on a mesh without faces and on out-of-range vertex indices.
+/// Cost: building Embree's BVH (O(F log F)), then supersample^2 rays per pixel.
 #pragma once
 
 #include <array>

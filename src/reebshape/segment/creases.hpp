@@ -1,15 +1,24 @@
-// Concave creases: where people cut shapes that have no limbs (a mechanical part's boss off its
-// base, a vase's handle, a fish's fin). The minima rule of Hoffman and Richards ("Parts of
-// recognition", Cognition 1984) puts part boundaries on lines of negative curvature; here they are
-// found by a watershed on a concavity measured at a scale, after Mangan and Whitaker
-// ("Partitioning 3D surface meshes using watershed segmentation", TVCG 1999), who flood a
-// curvature over the faces. Departures: the concavity is the most concave principal curvature of
-// the curvature tensor integrated over a ball from the edges' dihedral angles (Cohen-Steiner and
-// Morvan, "Restricted Delaunay triangulations and normal cycle", SoCG 2003): robust on the slivers
-// of CAD exports, where per-vertex cotan curvature is not, it sees a rounded fillet as the same
-// crease as a sharp edge, and a limb's root (concave along the limb, convex around it) as concave,
-// which the mean curvature does not; and only the patches a band of strong concavity separates
-// seed the flood (no over-segmentation by noise).
+/// \file
+/// Concave creases: a watershed on a concavity measured at a scale cuts the shapes that have no limbs
+/// (Mangan and Whitaker, 1999; minima rule: Hoffman and Richards, 1984).
+///
+/// Where people cut shapes that have no limbs: a mechanical part's boss off its base, a vase's
+/// handle, a fish's fin. The minima rule of Hoffman and Richards ("Parts of recognition", Cognition
+/// 1984) puts part boundaries on lines of negative curvature; here they are found by a watershed on
+/// a concavity measured at a scale, after Mangan and Whitaker ("Partitioning 3D surface meshes using
+/// watershed segmentation", TVCG 1999), who flood a curvature over the faces. Departures: the
+/// concavity is the most concave principal curvature of the curvature tensor integrated over a ball
+/// from the edges' dihedral angles (Cohen-Steiner and Morvan, "Restricted Delaunay triangulations
+/// and normal cycle", SoCG 2003): robust on the slivers of CAD exports, where per-vertex cotan
+/// curvature is not, it sees a rounded fillet as the same crease as a sharp edge, and a limb's root
+/// (concave along the limb, convex around it) as concave, which the mean curvature does not; and
+/// only the patches a band of strong concavity separates seed the flood (no over-segmentation by
+/// noise).
+///
+/// Inputs: a mesh, its topology, CreaseParams.
+/// Outputs: CreasePatches (per face its patch, the patch count, the concavity per face).
+/// Throws: Error when the ball's radius is not positive (face_concavity).
+/// Cost: O(F log F) for the flood, plus face_concavity's balls.
 #pragma once
 
 #include <cstdint>

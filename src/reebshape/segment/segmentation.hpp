@@ -1,8 +1,19 @@
-// Topology-driven hierarchical segmentation on the enhanced topological skeleton, after Tierny,
-// Vandeborre, Daoudi, "Topology driven 3D mesh hierarchical segmentation" (SMI 2007): cut the
-// surface along the Reeb graph's arc boundaries and along the constriction contours, merge the
-// pieces by perceptual rules, and order what is left in a hierarchy from the shape's core.
-// Method, rules and departures: docs/segmentation.md.
+/// \file
+/// Topology-driven hierarchical segmentation on the enhanced topological skeleton (Tierny,
+/// Vandeborre, Daoudi, 2007).
+///
+/// After "Topology driven 3D mesh hierarchical segmentation" (SMI 2007): cut the surface along the
+/// Reeb graph's arc boundaries and along the constriction contours, merge the pieces by perceptual
+/// rules, and order what is left in a hierarchy from the shape's core.
+/// Method, rules and departures: docs/segmentation.md.
+///
+/// Inputs: a mesh, its topology, the field, its Reeb graph (and simplification), the enhanced
+/// skeleton built on them, SegmentationParams.
+/// Outputs: Segmentation (four levels of face labels, their segments, the raw pieces, the
+/// K-segment labels when asked for, junction cuts, notes).
+/// Throws: InputError when the graph has no arc (no face with three distinct vertices: nothing to
+/// cut); Error when the inputs do not belong together.
+/// Cost: O(n log n) plus the refinement along the cut levels (cut_at_levels) and its re-sweep.
 #pragma once
 
 #include <cstdint>

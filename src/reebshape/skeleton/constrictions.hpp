@@ -1,4 +1,11 @@
-// Constrictions: the contours where the shape narrows (Tierny, Vandeborre, Daoudi 2008).
+/// \file
+/// Constrictions: the contours where the shape narrows, minima of a contour measure along each arc
+/// (Tierny, Vandeborre, Daoudi, 2008).
+///
+/// Inputs: one arc's profile (levels, the measure g, perimeters, centroids) and ConstrictionParams.
+/// Outputs: the constrictions of the arc (sample, smoothed g, prominence), in increasing f.
+/// Throws: Error when the profile's arrays differ in size.
+/// Cost: O(n log n) in the number of samples.
 #pragma once
 
 #include <cstdint>

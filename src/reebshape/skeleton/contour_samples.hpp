@@ -1,5 +1,15 @@
-// Contours sampled along every arc of a Reeb graph, with the geometry the measuring functions
-// of the enhanced topological skeleton need (perimeter, enclosed area, centroid).
+/// \file
+/// Contours sampled along every arc of a Reeb graph, with the geometry the measuring functions of the
+/// enhanced topological skeleton need: perimeter, enclosed area, centroid (Tierny, Vandeborre,
+/// Daoudi, 2008).
+///
+/// Inputs: a mesh, its topology, the field, its Reeb graph (and its simplification, if any),
+/// ContourSamplingParams.
+/// Outputs: per arc, its ContourSample list in increasing f.
+/// Throws: InputError on a non-finite explicit level; Error when the graph, the simplification or a
+/// re-sweep do not fit the mesh and field.
+/// Cost: one more Reeb sweep (O(n)) handing out one seed per (arc, level), then O(contour size) per
+/// sample, in parallel over the samples.
 #pragma once
 
 #include <cstdint>

@@ -1,8 +1,10 @@
-// How many points of the skeleton's embedding lie inside a closed mesh (a check of the embedding).
-//
-// Inputs: the mesh (closed, consistently oriented for the answer to mean anything) and its
-// skeleton. Output: the polyline points counted and those with winding number above 1/2.
-// Throws nothing. Cost: O(points x faces) (a brute-force winding number per point).
+/// \file
+/// How many points of the skeleton's embedding lie inside a closed mesh (a check of the embedding).
+///
+/// Inputs: the mesh (closed, consistently oriented for the answer to mean anything) and its skeleton.
+/// Outputs: the polyline points counted and those with winding number above 1/2.
+/// Throws: nothing.
+/// Cost: O(points x faces) (a brute-force winding number per point).
 #pragma once
 
 #include <cstddef>

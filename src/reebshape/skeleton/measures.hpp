@@ -1,4 +1,17 @@
-// Geometric measuring functions g of the enhanced topological skeleton: one value per contour.
+/// \file
+/// Geometric measuring functions g of the enhanced topological skeleton, one value per contour:
+/// perimeter, contour curvature, enclosed and swept areas (Tierny, Vandeborre, Daoudi, 2008).
+///
+/// The curvature is the paper's equation 2 (see ContourMeasures::curvature).
+///
+/// Inputs: a curvature indexer on the mesh, the field, the graph the samples belong to, the samples,
+/// MeasureParams.
+/// Outputs: per arc, per sample, its ContourMeasures; level_set_length gives the exact length of
+/// whole level sets.
+/// Throws: InputError on an unknown measure name; Error when the samples, graph or field do not fit
+/// the mesh.
+/// Cost: MeasureParams::curvature_points curvature-index queries per evaluated contour (each
+/// O(faces inside its ball)), in parallel; the rest linear in the samples.
 #pragma once
 
 #include <cstdint>

@@ -1,8 +1,20 @@
-// The enhanced topological skeleton E(f, g) (Tierny, Vandeborre, Daoudi, "Enhancing 3D mesh
-// topological skeletons with discrete contour constrictions", Visual Computer 24(3), 2008): the
-// Reeb graph of f with, along every arc, the geometric measures g of its contours, the
-// constrictions (negative minima of contour curvature), an embedding in space, and the
-// deformation skeleton (arcs cut at constrictions: joints and bones).
+/// \file
+/// The enhanced topological skeleton E(f, g) (Tierny, Vandeborre, Daoudi, 2008).
+///
+/// "Enhancing 3D mesh topological skeletons with discrete contour constrictions", Visual Computer
+/// 24(3), 2008: the Reeb graph of f with, along every arc, the geometric measures g of its contours,
+/// the constrictions (negative minima of contour curvature), an embedding in space, and the
+/// deformation skeleton (arcs cut at constrictions: joints and bones). Method, departures and
+/// measurements: docs/skeleton.md.
+///
+/// Inputs: a mesh, its topology, the field, its Reeb graph and optionally its simplification,
+/// SkeletonParams.
+/// Outputs: EnhancedSkeleton (nodes, arcs with samples, measures and polylines, constrictions,
+/// joints, bones, seconds per step).
+/// Throws: InputError on bad parameters; Error when the graph or its simplification do not come from
+/// this mesh and field.
+/// Cost: one more sweep (O(n)), plus O(Σ |contours|) to trace them, plus the curvature index queries
+/// (each O(faces inside its ball); MeasureParams::curvature_points per contour).
 #pragma once
 
 #include <cstdint>
