@@ -150,6 +150,8 @@ struct Faces {
 
 }  // namespace
 
+// Long (about 150 lines): one pass over the lines, whose branches per keyword share the counts,
+// the reserved buffers and the forward references checked after the pass.
 Mesh parse_obj(std::string_view bytes, const std::string& name) {
   TextScanner s(bytes, name, '#', /*only_space_tab=*/true);  // tinyobjloader splits on ' ' and '\t' only
   Mesh mesh;

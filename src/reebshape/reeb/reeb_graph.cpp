@@ -263,8 +263,8 @@ struct Sweep {
     }
   }
 
-  void run(std::span<const ContourQuery> queries, std::span<const ArcLevelQuery> arc_levels,
-           std::vector<std::uint32_t>* query_arcs, std::vector<ContourSeed>* arc_level_seeds) {
+  // The sweep's per-vertex and per-edge state, the bare edges (segments) and the empty augmentation.
+  void prepare() {
     const std::size_t n = mesh.vertex_count();
     const std::size_t edge_count = topo.edges.size();
     order = detail::huge_vector<std::uint32_t>(n, 0);
@@ -295,9 +295,12 @@ struct Sweep {
     g.vertex_arc = detail::huge_vector<std::uint32_t>(n, kInvalid);
     g.vertex_node = detail::huge_vector<std::uint32_t>(n, kInvalid);
     g.face_arc = detail::huge_vector<std::uint32_t>(mesh.triangles.size(), kInvalid);
+  }
 
-    // Queries (face barycentres first, then the caller's), bucketed by the rank after which
-    // they are answered: the contour at a value between ranks p and p + 1.
+  // Queries (face barycentres first, then the caller's), bucketed by the rank after which
+  // they are answered: the contour at a value between ranks p and p + 1.
+  void bucket_queries(std::span<const ContourQuery> queries, std::span<const ArcLevelQuery> arc_levels) {
+    const std::size_t n = mesh.vertex_count();
     const std::size_t face_count = mesh.triangles.size();
     const std::size_t query_count = face_count + queries.size() + arc_levels.size();
     contour_query_end = face_count + queries.size();
@@ -358,6 +361,13 @@ struct Sweep {
         if (query_rank[q] != kInvalid) bucket.values[fill[query_rank[q]]++] = static_cast<std::uint32_t>(q);
       }
     }
+  }
+
+  void run(std::span<const ContourQuery> queries, std::span<const ArcLevelQuery> arc_levels,
+           std::vector<std::uint32_t>* query_arcs, std::vector<ContourSeed>* arc_level_seeds) {
+    prepare();
+    bucket_queries(queries, arc_levels);
+    const std::size_t n = mesh.vertex_count();
     std::vector<std::uint32_t> answers(queries.size(), kInvalid);
     seeds.assign(arc_levels.size(), ContourSeed{});
 

@@ -21,8 +21,10 @@ struct WorkGraph {
   std::vector<ReebArc> arcs;
   std::vector<char> arc_alive, node_alive;
   std::vector<double> area;
-  std::vector<std::uint32_t> forward;  // per arc: the arc it was absorbed into (itself if alive)
+  std::vector<std::uint32_t> forward;        // per arc: the arc it was absorbed into (itself if alive)
+  std::vector<std::uint32_t> node_absorbed;  // per removed node: the arc it went into
 
+  explicit WorkGraph(const ReebGraph& graph);
   std::uint32_t find(std::uint32_t a) { return detail::find_root(forward, a); }
   static void erase(std::vector<std::uint32_t>& list, std::uint32_t a) {
     list.erase(std::find(list.begin(), list.end(), a));
@@ -42,45 +44,57 @@ struct Candidate {
   bool operator>(const Candidate& o) const { return key > o.key || (key == o.key && arc > o.arc); }
 };
 
-}  // namespace
-
-ReebSimplification simplify_reeb_graph(const ReebGraph& graph, const ScalarField& field,
-                                       const ReebSimplifyParams& params) {
-  if (!(params.persistence >= 0) || !(params.min_area >= 0)) {
-    throw InputError("simplification thresholds must be non-negative numbers");
-  }
+WorkGraph::WorkGraph(const ReebGraph& graph) {
   const std::size_t node_count = graph.nodes.size(), arc_count = graph.arcs.size();
-  WorkGraph w;
-  w.down.resize(node_count);
-  w.up.resize(node_count);
-  w.arcs = graph.arcs;
-  w.arc_alive.assign(arc_count, 1);
-  w.node_alive.assign(node_count, 1);
-  w.area = graph.arc_area;
-  w.forward.resize(arc_count);
+  down.resize(node_count);
+  up.resize(node_count);
+  arcs = graph.arcs;
+  arc_alive.assign(arc_count, 1);
+  node_alive.assign(node_count, 1);
+  area = graph.arc_area;
+  forward.resize(arc_count);
   for (std::uint32_t a = 0; a < arc_count; ++a) {
-    w.forward[a] = a;
-    w.down[graph.arcs[a].upper].push_back(a);
-    w.up[graph.arcs[a].lower].push_back(a);
+    forward[a] = a;
+    down[graph.arcs[a].upper].push_back(a);
+    up[graph.arcs[a].lower].push_back(a);
   }
-  // Per graph component: f range and area, the scales of the two criteria.
-  std::vector<double> lo(graph.component_count, 0), hi(graph.component_count, 0),
-      comp_area(graph.component_count, 0);
+  node_absorbed.assign(node_count, kInvalid);
+}
+
+// Per graph component: f range and area, the scales of the two criteria.
+struct ComponentScales {
+  std::vector<double> lo, hi, area;
+};
+
+ComponentScales component_scales(const ReebGraph& graph) {
+  const std::size_t node_count = graph.nodes.size(), arc_count = graph.arcs.size();
+  ComponentScales s{std::vector<double>(graph.component_count, 0),
+                    std::vector<double>(graph.component_count, 0),
+                    std::vector<double>(graph.component_count, 0)};
   std::vector<char> seen(graph.component_count, 0);
   for (std::size_t i = 0; i < node_count; ++i) {
     const std::uint32_t c = graph.node_component[i];
     const double v = graph.nodes[i].value;
     if (!seen[c]) {
-      lo[c] = hi[c] = v;
+      s.lo[c] = s.hi[c] = v;
       seen[c] = 1;
     }
-    lo[c] = std::min(lo[c], v);
-    hi[c] = std::max(hi[c], v);
+    s.lo[c] = std::min(s.lo[c], v);
+    s.hi[c] = std::max(s.hi[c], v);
   }
   for (std::uint32_t a = 0; a < arc_count; ++a) {
-    comp_area[graph.node_component[graph.arcs[a].lower]] += graph.arc_area[a];
+    s.area[graph.node_component[graph.arcs[a].lower]] += graph.arc_area[a];
   }
-  std::vector<std::uint32_t> node_absorbed(node_count, kInvalid);  // removed node → arc
+  return s;
+}
+
+// Removes leaf branches and (on request) two-arc loops from w, smallest key first, counting them
+// in out.
+void prune(const ReebGraph& graph, const ReebSimplifyParams& params, WorkGraph& w, ReebSimplification& out) {
+  const std::size_t arc_count = graph.arcs.size();
+  const ComponentScales scales = component_scales(graph);
+  const std::vector<double>&lo = scales.lo, &hi = scales.hi, &comp_area = scales.area;
+  std::vector<std::uint32_t>& node_absorbed = w.node_absorbed;
 
   auto zero_length = [&](std::uint32_t a) {
     return graph.nodes[w.arcs[a].lower].vertex == graph.nodes[w.arcs[a].upper].vertex;
@@ -145,7 +159,6 @@ ReebSimplification simplify_reeb_graph(const ReebGraph& graph, const ScalarField
     return d;
   };
 
-  ReebSimplification out;
   while (!queue.empty()) {
     const Candidate c = queue.top();
     queue.pop();
@@ -196,8 +209,12 @@ ReebSimplification simplify_reeb_graph(const ReebGraph& graph, const ScalarField
       }
     }
   }
+}
 
-  // Compact.
+// The graph of w's live nodes and arcs, renumbered, with the augmentation carried over.
+void compact(const ReebGraph& graph, const ScalarField& field, WorkGraph& w, ReebSimplification& out) {
+  const std::size_t node_count = graph.nodes.size(), arc_count = graph.arcs.size();
+  const std::vector<std::uint32_t>& node_absorbed = w.node_absorbed;
   ReebGraph& g = out.graph;
   std::vector<std::uint32_t> node_id(node_count, kInvalid), arc_id(arc_count, kInvalid);
   for (std::size_t i = 0; i < node_count; ++i) {
@@ -242,6 +259,19 @@ ReebSimplification simplify_reeb_graph(const ReebGraph& graph, const ScalarField
     g.face_arc[f] = graph.face_arc[f] == kInvalid ? kInvalid : out.arc_map[graph.face_arc[f]];
   }
   detail::finish_reeb_graph(g, field);
+}
+
+}  // namespace
+
+ReebSimplification simplify_reeb_graph(const ReebGraph& graph, const ScalarField& field,
+                                       const ReebSimplifyParams& params) {
+  if (!(params.persistence >= 0) || !(params.min_area >= 0)) {
+    throw InputError("simplification thresholds must be non-negative numbers");
+  }
+  WorkGraph w(graph);
+  ReebSimplification out;
+  prune(graph, params, w, out);
+  compact(graph, field, w, out);
   return out;
 }
 
