@@ -134,6 +134,30 @@ if(REEBSHAPE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# Python bindings (python/): with Debian's /usr/bin/python3 (not whatever python3 is first on
+# PATH) and pybind11; on by default when both are found, off in sanitizer and fuzz builds (the
+# interpreter would need the sanitizer runtime preloaded).
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND AND NOT REEBSHAPE_SANITIZE AND NOT REEBSHAPE_FUZZ)
+  set(_python_default ON)
+else()
+  set(_python_default OFF)
+endif()
+option(REEBSHAPE_PYTHON "Build the Python module reebshape (needs pybind11-dev, python3-dev)" ${_python_default})
+if(REEBSHAPE_PYTHON)
+  if(NOT (Python3_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "REEBSHAPE_PYTHON is ON but Python 3 (python3-dev) or pybind11 (pybind11-dev) was not found")
+  endif()
+  add_subdirectory(python)
+endif()
+message(STATUS "reebshape: Python bindings ${REEBSHAPE_PYTHON} (${Python3_EXECUTABLE})")
+
 # Modules switched off by an option (REEBSHAPE_DISABLED_MODULES) leave the umbrella target.
 get_target_property(_umbrella reebshape INTERFACE_LINK_LIBRARIES)
 foreach(_m IN LISTS REEBSHAPE_DISABLED_MODULES)
