@@ -260,6 +260,9 @@ CurvatureIndexSample CurvatureIndexer::at_point(u32 face, Vec3 point, double rad
   return at_point(face, point, radius, own_);
 }
 
+// Long (about 170 lines): one query in passes (grow the piece inside the ball, cut its faces by the
+// sphere, chain the crossings into curves) over the workspace's stamped marks, which every pass
+// reads and writes.
 CurvatureIndexSample CurvatureIndexer::query(u32 seed_vertex, u32 seed_face, Vec3 centre, double radius,
                                              CurvatureIndexWorkspace& ws) const {
   const Mesh& mesh = *mesh_;

@@ -189,6 +189,9 @@ struct HeatGeodesicSolver::Impl {
 HeatGeodesicSolver::HeatGeodesicSolver(const Mesh& mesh, const HeatGeodesicParams& params)
     : HeatGeodesicSolver(mesh, compute_topology(mesh), params) {}
 
+// Long (about 165 lines): the set-up is one sequence (time step, components and pinned vertices,
+// boundary, the three systems and their factorizations), each step filling the Impl that the next
+// steps and the queries read.
 HeatGeodesicSolver::HeatGeodesicSolver(const Mesh& mesh, const Topology& topology,
                                        const HeatGeodesicParams& params)
     : impl_(std::make_unique<Impl>()) {

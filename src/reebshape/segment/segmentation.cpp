@@ -258,6 +258,9 @@ std::optional<JunctionCut> find_junction(const ReebGraph& graph, const EnhancedS
 
 }  // namespace
 
+// Long (about 400 lines): the cut, the three merge rules and the four levels share one region graph
+// (regions, borders, their union-find) that every step updates; each step is marked by a comment.
+// To be split into functions over that graph (issue 12) once the changes to this file settle.
 Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const ScalarField& field,
                           const ReebGraph& graph, const ReebSimplification* simplified,
                           const EnhancedSkeleton& sk, const SegmentationParams& params) {
