@@ -11,6 +11,7 @@
 #include "field_options.hpp"
 #include "mesh_options.hpp"
 #include "reebshape/common/error.hpp"
+#include "reebshape/fields/blas_info.hpp"
 #include "reebshape/io/element_files.hpp"
 #include "reebshape/io/json_formats.hpp"
 #include "reebshape/io/write_mesh.hpp"
@@ -71,6 +72,9 @@ Runner add_field_command(CLI::App& app, const Context& ctx) {
     if (uses_heat(spec.kind)) {
       ctx.log->info("heat set-up: {:.3f} s", field.heat_setup_seconds);
       report["heat_setup_seconds"] = field.heat_setup_seconds;
+      const std::string blas = blas_description(blas_info());  // it decides the set-up's speed
+      ctx.log->info("BLAS: {}", blas);
+      report["blas"] = blas;
     }
     if (spec.kind == FieldKind::features) {
       json points = json::array();

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "context.hpp"
 #include "reebshape/common/error.hpp"
+#include "reebshape/fields/blas_info.hpp"
 
 // cairo's text rendering makes fontconfig keep its caches for the life of the process; they are
 // not leaks of ours, so LeakSanitizer (the sanitizer build of .ci/run) is told to ignore them.
@@ -63,6 +64,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "reebshape: %s (see --help)\n", e.what());
     return 2;
   }
+
+  // TBB already fills the cores: a threaded OpenBLAS under it would only oversubscribe them.
+  limit_openblas_threads(1);
 
   ctx.log->set_pattern("[%l] %v");
   ctx.log->set_level(ctx.verbosity >= 2   ? spdlog::level::debug

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/fields/blas_info.hpp"
 #include "reebshape/fields/laplacian.hpp"
 #include "reebshape/mesh/union_find.hpp"
 
@@ -59,8 +60,12 @@ class CholmodFactor {
       factor_ = cholmod_analyze(&view, &c_);
     }
     if (!factor_) throw Error(fmt::format("CHOLMOD analysis failed (status {})", c_.status));
+    // The analysis (ordering, symbolic factor) calls no BLAS and may run side by side; the
+    // numeric factorization is serialized when the BLAS is not thread safe (blas_info.hpp).
+    const auto blas = lock_blas_if_unsafe();
     if (!cholmod_factorize(&view, factor_, &c_) || c_.status != CHOLMOD_OK)
-      throw Error(fmt::format("CHOLMOD factorization failed (status {})", c_.status));
+      throw Error(fmt::format("CHOLMOD factorization failed (status {}; BLAS: {})", c_.status,
+                              blas_description(blas_info())));
   }
   // Solves A x = b; the result stays valid until the next solve. The workspaces are kept
   // between calls: fresh pages cost more than the solve on some virtual machines.
@@ -73,6 +78,7 @@ class CholmodFactor {
     rhs.x = const_cast<double*>(b.data());
     rhs.xtype = CHOLMOD_REAL;
     rhs.dtype = CHOLMOD_DOUBLE;
+    const auto blas = lock_blas_if_unsafe();  // the supernodal solve calls dtrsv and dgemv
     if (!cholmod_solve2(CHOLMOD_A, factor_, &rhs, nullptr, &x_, nullptr, &y_, &e_, &c_))
       throw Error(fmt::format("CHOLMOD solve failed (status {})", c_.status));
     return static_cast<const double*>(x_->x);

@@ -89,7 +89,9 @@ struct HeatGeodesicInfo {
 ///   surface (a flat domain's distance is Euclidean only where it is convex).
 ///
 /// distance() may be called from several threads, but the calls are serialized by a mutex
-/// (CHOLMOD's workspace is shared): for parallel queries use one solver per thread.
+/// (CHOLMOD's workspace is shared): for parallel queries use one solver per thread. With a BLAS
+/// that is not thread safe (OpenBLAS's single-threaded build, see blas_info.hpp) the numeric
+/// factorizations and solves of all solvers take turns.
 ///
 /// With intrinsic_delaunay, the stiffness, the mass (barycentric, from the intrinsic faces'
 /// areas) and the gradients all live on the intrinsic triangulation; the vertices and the
