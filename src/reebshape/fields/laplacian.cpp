@@ -37,7 +37,10 @@ double area_from_lengths(double a, double b, double c) {
 CotanOperators assemble_cotan_operators(const LengthTriangulation& tri, const CotanParams& params) {
   const std::size_t nv = tri.vertex_count, nf = tri.triangles.size();
   CotanOperators ops;
-  ops.face_used.assign(nf, false);
+  // Written per face in parallel into bytes: std::vector<bool> packs 64 faces per word, and two
+  // threads setting bits of one word lose each other's writes (a data race, seen as a face
+  // dropped from the mass and the gradient in about one assembly in a thousand).
+  std::vector<std::uint8_t> used(nf, 0);
   ops.half_grad.assign(nf, {});
   std::vector<double> face_area(nf, 0.0);
   using Trip = Eigen::Triplet<double, int>;
@@ -54,7 +57,7 @@ CotanOperators assemble_cotan_operators(const LengthTriangulation& tri, const Co
       const double area = area_from_lengths(l[0], l[1], l[2]);
       const bool distinct = t[0] != t[1] && t[1] != t[2] && t[2] != t[0];
       if (!distinct || !std::isfinite(lmax) || !(area > params.degenerate_epsilon * lmax * lmax)) continue;
-      ops.face_used[f] = true;
+      used[f] = 1;
       face_area[f] = area;
       // Layout: p0 = (0,0), p1 = (l0,0), p2 = (x,y) with |p0p2| = l2, |p1p2| = l1.
       const double x = (l[0] * l[0] + l[2] * l[2] - l[1] * l[1]) / (2 * l[0]), y = 2 * area / l[0];
@@ -76,6 +79,7 @@ CotanOperators assemble_cotan_operators(const LengthTriangulation& tri, const Co
       }
     }
   });
+  ops.face_used.assign(used.begin(), used.end());
   for (std::size_t v = 0; v < nv; ++v)
     trips[6 * nf + v] = Trip(static_cast<int>(v), static_cast<int>(v), 0.0);
 
