@@ -16,6 +16,7 @@ option(REEBSHAPE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REEBSHAPE_BUILD_BENCH "Build the benchmarks (needs OpenMesh)" OFF)
 option(REEBSHAPE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(REEBSHAPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(REEBSHAPE_TSAN "Build with ThreadSanitizer (clang; see tests/tsan/README.md)" OFF)
 
 set(REEBSHAPE_WARNINGS -Wall -Wextra -Wpedantic)
 if(REEBSHAPE_SANITIZE)
@@ -25,6 +26,12 @@ endif()
 if(REEBSHAPE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(REEBSHAPE_TSAN)
+  # Debian's oneTBB is not instrumented: its inline code is left uninstrumented too, and the
+  # library's loops tell TSan their fork and join (src/reebshape/common/parallel.hpp).
+  add_compile_options(-fsanitize=thread -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/tsan/ignorelist.txt)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Threads REQUIRED)

@@ -8,9 +8,9 @@
 #include <queue>
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/common/parallel.hpp"
 #include "reebshape/mesh/analysis.hpp"
 #include "reebshape/mesh/normals.hpp"
 #include "reebshape/mesh/vec3.hpp"
@@ -70,7 +70,7 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
 
   // Signed dihedral angle per edge: positive where the surface folds inward (concave).
   std::vector<double> theta(ne, 0);
-  tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t e) {
+  const auto dihedral = [&](std::size_t e) {
     const auto faces = topology.edge_faces.row(e);
     if (faces.size() != 2) return;
     const u32 f = faces[0], g = faces[1];
@@ -91,6 +91,9 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
     const double angle = std::atan2(norm(cross(nf_, ng)), dot(nf_, ng));
     const double side = dot(mesh.positions[d] - mesh.positions[a], nf_);
     theta[e] = (side > 0 ? angle : -angle) * sign[topology.face_component[f]];
+  };
+  detail::parallel_blocks(ne, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t e = begin; e != end; ++e) dihedral(e);
   });
 
   std::vector<double> radius(topology.component_count, 0);
@@ -104,12 +107,14 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
   // Per edge, theta e e^T / |e|^2 (xx xy xz yy yz zz): the ball's tensor is the sum of these
   // times each edge's length inside the ball.
   std::vector<std::array<double, 6>> edge_tensor(ne);
-  tbb::parallel_for(std::size_t{0}, ne, [&](std::size_t e) {
-    const Vec3 d = mesh.positions[topology.edges[e][1]] - mesh.positions[topology.edges[e][0]];
-    const double dd = dot(d, d);
-    const double w = dd > 0 ? theta[e] / dd : 0;
-    edge_tensor[e] = {w * d.x * d.x, w * d.x * d.y, w * d.x * d.z,
-                      w * d.y * d.y, w * d.y * d.z, w * d.z * d.z};
+  detail::parallel_blocks(ne, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t e = begin; e != end; ++e) {
+      const Vec3 d = mesh.positions[topology.edges[e][1]] - mesh.positions[topology.edges[e][0]];
+      const double dd = dot(d, d);
+      const double w = dd > 0 ? theta[e] / dd : 0;
+      edge_tensor[e] = {w * d.x * d.x, w * d.x * d.y, w * d.x * d.z,
+                        w * d.y * d.y, w * d.y * d.z, w * d.z * d.z};
+    }
   });
   // Vertex normals (area-weighted, each closed component turned outward), unit length at use.
   std::vector<double> face_sign(nf);
@@ -127,58 +132,56 @@ std::vector<double> face_concavity(const Mesh& mesh, const Topology& topology, c
   });
   const std::size_t nv = mesh.vertex_count();
   std::vector<double> at_vertex(nv, 0);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, nv, 256), [&](const tbb::blocked_range<std::size_t>& range) {
-        Scratch& s = scratch.local();
-        for (std::size_t vertex = range.begin(); vertex != range.end(); ++vertex) {
-          const auto around = topology.vertex_faces.row(vertex);
-          const double nn = norm(normal[vertex]);
-          if (around.empty() || !(nn > 0)) continue;
-          const double r = radius[topology.face_component[around[0]]];
-          if (!(r > 0)) continue;
-          const Vec3 c = mesh.positions[vertex];
-          const u32 stamp = static_cast<u32>(vertex);
-          double t[6] = {0, 0, 0, 0, 0, 0};
-          s.stack.clear();
-          for (const u32 f : around) {
-            s.face_stamp[f] = stamp;
-            s.stack.push_back(f);
-          }
-          while (!s.stack.empty()) {
-            const u32 x = s.stack.back();
-            s.stack.pop_back();
-            for (const u32 e : topology.face_edges[x]) {
-              if (e == kInvalid || s.edge_stamp[e] == stamp) continue;
-              s.edge_stamp[e] = stamp;
-              const double l =
-                  chord(mesh.positions[topology.edges[e][0]], mesh.positions[topology.edges[e][1]], c, r);
-              if (!(l > 0)) continue;
-              const std::array<double, 6>& k = edge_tensor[e];
-              for (int i = 0; i < 6; ++i) t[i] += k[i] * l;
-              for (const u32 y : topology.edge_faces.row(e))
-                if (s.face_stamp[y] != stamp) {
-                  s.face_stamp[y] = stamp;
-                  s.stack.push_back(y);
-                }
+  detail::parallel_blocks(nv, 256, [&](std::size_t begin, std::size_t end) {
+    Scratch& s = scratch.local();
+    for (std::size_t vertex = begin; vertex != end; ++vertex) {
+      const auto around = topology.vertex_faces.row(vertex);
+      const double nn = norm(normal[vertex]);
+      if (around.empty() || !(nn > 0)) continue;
+      const double r = radius[topology.face_component[around[0]]];
+      if (!(r > 0)) continue;
+      const Vec3 c = mesh.positions[vertex];
+      const u32 stamp = static_cast<u32>(vertex);
+      double t[6] = {0, 0, 0, 0, 0, 0};
+      s.stack.clear();
+      for (const u32 f : around) {
+        s.face_stamp[f] = stamp;
+        s.stack.push_back(f);
+      }
+      while (!s.stack.empty()) {
+        const u32 x = s.stack.back();
+        s.stack.pop_back();
+        for (const u32 e : topology.face_edges[x]) {
+          if (e == kInvalid || s.edge_stamp[e] == stamp) continue;
+          s.edge_stamp[e] = stamp;
+          const double l =
+              chord(mesh.positions[topology.edges[e][0]], mesh.positions[topology.edges[e][1]], c, r);
+          if (!(l > 0)) continue;
+          const std::array<double, 6>& k = edge_tensor[e];
+          for (int i = 0; i < 6; ++i) t[i] += k[i] * l;
+          for (const u32 y : topology.edge_faces.row(e))
+            if (s.face_stamp[y] != stamp) {
+              s.face_stamp[y] = stamp;
+              s.stack.push_back(y);
             }
-          }
-          // The tensor restricted to the tangent plane (u, v); its eigenvalues are the integrated
-          // principal curvatures (with their directions swapped: a crease's curvature lies along
-          // the crease's edges), the largest the most concave.
-          const Vec3 n = normal[vertex] / nn;
-          Vec3 u = std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
-          u = u / norm(u);
-          const Vec3 v = cross(n, u);
-          const auto form = [&](Vec3 a, Vec3 b) {
-            return a.x * (t[0] * b.x + t[1] * b.y + t[2] * b.z) +
-                   a.y * (t[1] * b.x + t[3] * b.y + t[4] * b.z) +
-                   a.z * (t[2] * b.x + t[4] * b.y + t[5] * b.z);
-          };
-          const double a = form(u, u), b = form(u, v), d = form(v, v);
-          const double largest = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
-          at_vertex[vertex] = 0.5 * largest / (std::numbers::pi * r);
         }
-      });
+      }
+      // The tensor restricted to the tangent plane (u, v); its eigenvalues are the integrated
+      // principal curvatures (with their directions swapped: a crease's curvature lies along
+      // the crease's edges), the largest the most concave.
+      const Vec3 n = normal[vertex] / nn;
+      Vec3 u = std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
+      u = u / norm(u);
+      const Vec3 v = cross(n, u);
+      const auto form = [&](Vec3 a, Vec3 b) {
+        return a.x * (t[0] * b.x + t[1] * b.y + t[2] * b.z) + a.y * (t[1] * b.x + t[3] * b.y + t[4] * b.z) +
+               a.z * (t[2] * b.x + t[4] * b.y + t[5] * b.z);
+      };
+      const double a = form(u, u), b = form(u, v), d = form(v, v);
+      const double largest = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+      at_vertex[vertex] = 0.5 * largest / (std::numbers::pi * r);
+    }
+  });
   std::vector<double> out(nf, 0);
   for (std::size_t f = 0; f < nf; ++f) {
     const Triangle& tri = mesh.triangles[f];

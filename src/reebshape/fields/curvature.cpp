@@ -7,11 +7,10 @@
 #include <string>
 #include <utility>
 
-#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/common/parallel.hpp"
 #include "reebshape/mesh/normals.hpp"
 #include "reebshape/mesh/union_find.hpp"
 
@@ -445,16 +444,15 @@ CurvatureIndexResult curvature_index(const CurvatureIndexer& indexer, const Curv
   // in cache (about 1.2x on a 100k-face scan at r = 5% of the diagonal).
   const std::vector<u32> order = spatial_order(indexer.mesh());
   tbb::enumerable_thread_specific<CurvatureIndexWorkspace> workspaces;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 64),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      CurvatureIndexWorkspace& ws = workspaces.local();
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        const u32 v = order[i];
-                        const CurvatureIndexSample s = indexer.at_vertex(v, params.radius, ws);
-                        out.index[v] = s.index;
-                        out.curves[v] = s.curves;
-                      }
-                    });
+  detail::parallel_blocks(nv, 64, [&](std::size_t begin, std::size_t end) {
+    CurvatureIndexWorkspace& ws = workspaces.local();
+    for (std::size_t i = begin; i != end; ++i) {
+      const u32 v = order[i];
+      const CurvatureIndexSample s = indexer.at_vertex(v, params.radius, ws);
+      out.index[v] = s.index;
+      out.curves[v] = s.curves;
+    }
+  });
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/common/parallel.hpp"
 #include "reebshape/fields/blas_info.hpp"
 #include "reebshape/fields/laplacian.hpp"
 #include "reebshape/mesh/union_find.hpp"
@@ -343,7 +344,7 @@ HeatGeodesicSolver::HeatGeodesicSolver(const Mesh& mesh, const Topology& topolog
     perm = geometric_nested_dissection(mesh, topology.vertex_vertices);
   // The systems are independent: factor them side by side.
   Eigen::SparseMatrix<double> a_heat, a_dirichlet, a_poisson;
-  tbb::parallel_invoke(
+  detail::parallel_invoke(
       [&] {
         build(a_heat, t, true, nullptr);
         m.heat.factorize(a_heat, perm);

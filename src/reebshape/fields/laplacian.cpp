@@ -1,11 +1,10 @@
 #include "reebshape/fields/laplacian.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "reebshape/common/parallel.hpp"
 
 namespace reebshape {
 
@@ -14,8 +13,8 @@ LengthTriangulation length_triangulation(const Mesh& mesh) {
   tri.vertex_count = mesh.vertex_count();
   tri.triangles = mesh.triangles;
   tri.lengths.resize(mesh.face_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.face_count(), 4096), [&](const auto& r) {
-    for (std::size_t f = r.begin(); f < r.end(); ++f) {
+  detail::parallel_blocks(mesh.face_count(), 4096, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f) {
       const Triangle& t = mesh.triangles[f];
       for (int k = 0; k < 3; ++k)
         tri.lengths[f][k] = norm(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]);
@@ -47,8 +46,8 @@ CotanOperators assemble_cotan_operators(const LengthTriangulation& tri, const Co
   // 6 slots per face (3 edges, 3 diagonal contributions), then one structural zero per vertex.
   std::vector<Trip> trips(6 * nf + nv);
 
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 2048), [&](const auto& r) {
-    for (std::size_t f = r.begin(); f < r.end(); ++f) {
+  detail::parallel_blocks(nf, 2048, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f) {
       const Triangle& t = tri.triangles[f];
       const std::array<double, 3>& l = tri.lengths[f];  // l[k] = |v_k v_{k+1}|
       Trip* out = &trips[6 * f];

@@ -4,10 +4,8 @@
 #include <cmath>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/common/parallel.hpp"
 #include "reebshape/reeb/contour.hpp"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 namespace reebshape {
 
@@ -91,8 +89,8 @@ std::vector<std::vector<ContourSample>> sample(const Mesh& mesh, const Topology&
   // increasing f per arc.
   std::vector<ContourSample> traced(queries.size());
   std::vector<std::uint8_t> found(queries.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries.size(), 16), [&](const auto& range) {
-    for (std::size_t q = range.begin(); q != range.end(); ++q) {
+  detail::parallel_blocks(queries.size(), 16, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t q = begin; q != end; ++q) {
       if (seeds[q].edge == kInvalid) continue;  // the level rounds onto an end of the arc
       Contour c = trace_contour(mesh, topology, field, seeds[q], queries[q].value);
       ContourSample& s = traced[q];

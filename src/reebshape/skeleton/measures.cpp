@@ -1,14 +1,13 @@
 #include "reebshape/skeleton/measures.hpp"
 
-#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/common/parallel.hpp"
 #include "reebshape/mesh/analysis.hpp"
 
 namespace reebshape {
@@ -146,9 +145,9 @@ std::vector<std::vector<ContourMeasures>> compute_contour_measures(
     }
   }
   tbb::enumerable_thread_specific<CurvatureIndexWorkspace> workspaces;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 2), [&](const auto& range) {
+  detail::parallel_blocks(jobs.size(), 2, [&](std::size_t begin, std::size_t end) {
     CurvatureIndexWorkspace& ws = workspaces.local();
-    for (std::size_t q = range.begin(); q != range.end(); ++q) {
+    for (std::size_t q = begin; q != end; ++q) {
       const auto [a, i] = jobs[q];
       out[a][i].curvature = contour_curvature(indexer, samples[a][i], params, ws);
     }
