@@ -3,11 +3,15 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include "commands.hpp"
 #include "context.hpp"
@@ -28,6 +32,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.add_flag("-v,--verbose", ctx.verbosity, "log the timing of each step (-vv: debug)");
   app.add_flag("-q,--quiet", ctx.quiet, "no progress bar, only errors");
+  int threads = 0;
+  app.add_option("--threads", threads,
+                 "threads of the parallel steps (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
 
   // Subcommands register their options now; the logger they read is set before they run.
   ctx.log = spdlog::stderr_color_st("reebshape");
@@ -65,6 +73,9 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Process-wide, so that every parallel step of the library (and segment-all's arena) honours it.
+  std::optional<tbb::global_control> thread_limit;
+  if (threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   // TBB already fills the cores: a threaded OpenBLAS under it would only oversubscribe them.
   limit_openblas_threads(1);
 
@@ -73,8 +84,13 @@ int main(int argc, char** argv) {
                      : ctx.verbosity == 1 ? spdlog::level::info
                                           : spdlog::level::warn);
   try {
-    for (auto& [sub, run] : runners)
-      if (sub->parsed()) return run();
+    for (auto& [sub, run] : runners) {
+      if (!sub->parsed()) continue;
+      if (!thread_limit) return run();
+      // In an arena of that size too, so that more threads than cores can be asked for (tests).
+      tbb::task_arena arena(threads);
+      return arena.execute([&] { return run(); });
+    }
     return 2;
   } catch (const InputError& e) {
     std::fprintf(stderr, "reebshape: %s\n", e.what());
