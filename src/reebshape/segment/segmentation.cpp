@@ -139,8 +139,8 @@ RawPieces cut_raw_pieces(const Mesh& mesh, const Topology& topology, const Scala
   params.queries = queries;
   std::vector<u32> answers;
   const ReebGraph swept = compute_reeb_graph(mesh, topology, field, params, &answers);
-  if (answers.size() != queries.size() || swept.arcs.size() != graph.arcs.size())
-    throw Error("segment_mesh: the graph does not come from this mesh and field");
+  if (answers.size() != queries.size()) throw Error("segment_mesh: the sweep did not answer every query");
+  check_same_sweep(graph, swept, {}, "segment_mesh");
 
   // Per input face, the area of each piece inside it; the largest wins.
   RawPieces raw;
