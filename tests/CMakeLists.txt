@@ -37,6 +37,7 @@ reebshape_test(reeb DEPS reebshape::reeb reebshape::fields reebshape::io)
 reebshape_test(skeleton DEPS reebshape::skeleton reebshape::fields reebshape::eval)
 reebshape_test(segment DEPS reebshape::segment reebshape::fields reebshape::eval reebshape::io)
 reebshape_test(eval DEPS reebshape::eval reebshape::io)
+reebshape_test(pipeline DEPS reebshape::pipeline)
 # End-to-end tests of the command line (they run the built executable).
 reebshape_test(cli DEPS reebshape nlohmann_json::nlohmann_json)
 reebshape_test(dataset DEPS reebshape nlohmann_json::nlohmann_json)

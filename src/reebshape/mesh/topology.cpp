@@ -17,6 +17,7 @@ using u64 = std::uint64_t;
 
 // Buckets of the counting sorts are about as large as a vertex degree: insertion sort wins.
 void sort_small(u64* first, u64* last) {
+  if (last - first < 2) return;  // also an empty bucket's null data(): null + 1 is undefined
   if (last - first > 24) {
     std::sort(first, last);
     return;
