@@ -6,3 +6,8 @@ foreach(target IN ITEMS off obj ply stl elements roundtrip)
   target_link_libraries(fuzz_${target} PRIVATE reebshape::io)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# Small degenerate meshes through the whole pipeline (field -> Reeb graph -> skeleton -> segmentation).
+add_executable(fuzz_pipeline fuzz_pipeline.cpp)
+target_compile_options(fuzz_pipeline PRIVATE ${REEBSHAPE_WARNINGS})
+target_link_libraries(fuzz_pipeline PRIVATE reebshape::pipeline)
+target_link_options(fuzz_pipeline PRIVATE -fsanitize=fuzzer)

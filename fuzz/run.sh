@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang-14 into BUILD_DIR and runs each for SECONDS (default 30).
+# Builds the libFuzzer targets with clang-14 into BUILD_DIR and runs each for SECONDS (default 30):
+# the mesh readers, and `pipeline` (small degenerate meshes through field -> Reeb graph -> skeleton ->
+# segmentation; seeds written by fuzz/make_pipeline_corpus.py).
 # Usage: fuzz/run.sh BUILD_DIR [SECONDS] [TARGET...]
 # Seeds come from fuzz/corpus/<target>/ (read-only), dictionaries from fuzz/dict/<target>.dict; new
 # inputs go to BUILD_DIR/fuzz-corpus/<target>/, crashes to BUILD_DIR/fuzz-artifacts/, logs to
@@ -14,7 +16,7 @@ build=$(realpath -m "$1")
 seconds=${2:-30}
 shift $(( $# >= 2 ? 2 : 1 ))
 targets=("$@")
-if [[ ${#targets[@]} -eq 0 ]]; then targets=(off obj ply stl elements roundtrip); fi
+if [[ ${#targets[@]} -eq 0 ]]; then targets=(off obj ply stl elements roundtrip pipeline); fi
 src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 CC=clang-14 CXX=clang++-14 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -22,6 +24,8 @@ CC=clang-14 CXX=clang++-14 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TY
 ninja -C "$build" -j2 "${targets[@]/#/fuzz_}"
 
 mkdir -p "$build/fuzz-artifacts"
+# UndefinedBehaviorSanitizer only prints and goes on unless told to stop: make its reports findings.
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 failed=()
 for t in "${targets[@]}"; do
   corpus="$build/fuzz-corpus/$t"
