@@ -7,33 +7,11 @@
 #include <fmt/format.h>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/common/xml.hpp"
 #include "reebshape/mesh/topology.hpp"
 
 namespace reebshape {
 namespace {
-
-std::string xml_attribute(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 double finite(double v) {
   if (std::isfinite(v)) return v;
@@ -64,18 +42,18 @@ void append_arrays(std::string& s, const char* section, const std::vector<VtkSca
                    const std::vector<VtkLabels>& labels, std::size_t count, const char* what) {
   if (scalars.empty() && labels.empty()) return;
   const std::string& active = scalars.empty() ? labels.front().name : scalars.front().name;
-  s += fmt::format("      <{} Scalars=\"{}\">\n", section, xml_attribute(active));
+  s += fmt::format("      <{} Scalars=\"{}\">\n", section, xml_escape(active));
   for (const VtkScalars& a : scalars) {
     check_size(a.name, a.values.size(), count, what);
     s += fmt::format("        <DataArray type=\"Float64\" Name=\"{}\" format=\"ascii\">\n",
-                     xml_attribute(a.name));
+                     xml_escape(a.name));
     append_values(s, a.values, [](auto out, double v) { fmt::format_to(out, "{}", finite(v)); });
     s += "        </DataArray>\n";
   }
   for (const VtkLabels& a : labels) {
     check_size(a.name, a.values.size(), count, what);
     s += fmt::format("        <DataArray type=\"Int32\" Name=\"{}\" format=\"ascii\">\n",
-                     xml_attribute(a.name));
+                     xml_escape(a.name));
     append_values(s, a.values, [](auto out, std::int32_t v) { fmt::format_to(out, "{}", v); });
     s += "        </DataArray>\n";
   }

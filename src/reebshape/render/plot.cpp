@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "reebshape/common/error.hpp"
+#include "reebshape/common/xml.hpp"
 #include "reebshape/render/detail.hpp"
 
 namespace reebshape {
@@ -632,29 +633,6 @@ cairo_status_t append_text(void* closure, const unsigned char* data, unsigned in
   return CAIRO_STATUS_SUCCESS;
 }
 
-std::string xml_escaped(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 PlotFrame plot_frame(const PlotParams& params) {
@@ -691,7 +669,7 @@ std::string render_plot_svg(const PlotParams& params) {
   const std::size_t open = svg.find("<svg");
   const std::size_t end = open == std::string::npos ? open : svg.find('>', open);
   if (!layout.title.empty() && end != std::string::npos)
-    svg.insert(end + 1, "\n<title>" + xml_escaped(layout.title) + "</title>");
+    svg.insert(end + 1, "\n<title>" + xml_escape(layout.title) + "</title>");
   return svg;
 }
 
