@@ -44,6 +44,7 @@ find_package(FastFloat REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
+find_package(SQLite3 REQUIRED)  # the shape library (src/reebshape/index)
 find_package(PkgConfig REQUIRED)
 # SuiteSparse 5 on Debian 12 ships no CMake config: find CHOLMOD by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -116,10 +117,15 @@ reebshape_module(pipeline DEPS reebshape::segment FastFloat::fast_float)
 # the pipeline; no algorithm module uses it.
 reebshape_module(io DEPS reebshape::pipeline ZLIB::ZLIB FastFloat::fast_float tinyobjloader::tinyobjloader_double
                  nlohmann_json::nlohmann_json)
+# Retrieval by parts: Reeb chart unfolding, signatures, chart matching (after the pipeline, whose
+# field and graph it stands on).
+reebshape_module(retrieval DEPS reebshape::pipeline)
+# The shape library: signatures in SQLite (at the edge, like io).
+reebshape_module(index DEPS reebshape::retrieval reebshape::io SQLite::SQLite3 TBB::tbb)
 
 # The whole core as one target for applications.
 add_library(reebshape INTERFACE)
-target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton reebshape::segment reebshape::eval reebshape::pipeline reebshape::io)
+target_link_libraries(reebshape INTERFACE reebshape::common reebshape::mesh reebshape::fields reebshape::render reebshape::reeb reebshape::skeleton reebshape::segment reebshape::eval reebshape::pipeline reebshape::io reebshape::retrieval reebshape::index)
 
 file(GLOB REEBSHAPE_CLI_SRCS CONFIGURE_DEPENDS apps/cli/*.cpp)
 add_executable(reebshape_cli ${REEBSHAPE_CLI_SRCS})

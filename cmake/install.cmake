@@ -37,6 +37,7 @@ set(_dependencies
   "embree|embree 3|-lembree3"
   "PkgConfig::CAIRO|-|cairo"
   "stb|-|stb"
+  "SQLite::SQLite3|SQLite3|sqlite3"
   "Threads::Threads|Threads|-pthread")
 
 set(REEBSHAPE_FIND_DEPENDENCIES "")

@@ -38,6 +38,7 @@ reebshape_test(skeleton DEPS reebshape::skeleton reebshape::fields reebshape::ev
 reebshape_test(segment DEPS reebshape::segment reebshape::fields reebshape::eval reebshape::io)
 reebshape_test(eval DEPS reebshape::eval reebshape::io)
 reebshape_test(pipeline DEPS reebshape::pipeline)
+reebshape_test(retrieval DEPS reebshape::retrieval reebshape::eval reebshape::io)
 # End-to-end tests of the command line (they run the built executable).
 reebshape_test(cli DEPS reebshape nlohmann_json::nlohmann_json)
 reebshape_test(dataset DEPS reebshape nlohmann_json::nlohmann_json)
