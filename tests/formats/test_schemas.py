@@ -68,7 +68,17 @@ class Outputs(unittest.TestCase):
             "-o", w / "components-skeleton.json")
         cli("segment", w / "components.off", "--segments", "4", "-o", w / "components.seg",
             "--hierarchy", w / "components-seg.json", "--vtk", w / "components-seg.vtp")
-        cls.schemas = {n: validator(n) for n in ("reebgraph-1", "skeleton-1", "segmentation-1")}
+        # A small distance matrix: 3 classes (one a singleton, skipped), ties, one query subset.
+        ids = [str(i) for i in range(1, 9)]
+        classes = ["A", "A", "B", "A", "B", "C", "B", "A"]
+        rows = [",".join([i] + [str(0 if a == b else (1 + (a * b) % 3) if classes[a] == classes[b] else 2.5)
+                                 for b in range(len(ids))]) for a, i in enumerate(ids)]
+        (w / "distances.csv").write_text("id," + ",".join(ids) + "\n" + "\n".join(rows) + "\n")
+        (w / "classes.csv").write_text("model_id,class\n" + "".join(f"{i},{c}\n" for i, c in zip(ids, classes)))
+        cli("eval-retrieval", "--distances", w / "distances.csv", "--classes", w / "classes.csv", "-o", w / "eval-retrieval.json")
+        cli("eval-retrieval", "--distances", w / "distances.csv", "--classes", w / "classes.csv", "--queries", "1,3",
+            "-o", w / "eval-retrieval-subset.json")
+        cls.schemas = {n: validator(n) for n in ("reebgraph-1", "skeleton-1", "segmentation-1", "eval-retrieval-1")}
 
     def check(self, schema, name):
         doc = load(name)
@@ -100,6 +110,23 @@ class Outputs(unittest.TestCase):
             with self.subTest(name):
                 self.check("segmentation-1", name)
         self.assertEqual(load("components-seg.json")["requested_segments"], 4)
+
+    def test_eval_retrieval(self):
+        for name in ("eval-retrieval.json", "eval-retrieval-subset.json"):
+            with self.subTest(name):
+                self.check("eval-retrieval-1", name)
+        doc = load("eval-retrieval.json")
+        self.assertEqual(doc["skipped_queries"], ["6"])
+        self.assertIsNone(doc["classes"][2]["nn"])  # the singleton class: no query scored
+        self.assertEqual(load("eval-retrieval-subset.json")["queries"], 2)
+        v = self.schemas["eval-retrieval-1"]
+        for mutate in (lambda d: d["overall"].update(nn=1.5),
+                       lambda d: d["per_query"][0].pop("dcg"),
+                       lambda d: d.update(format="reebshape.eval-retrieval/2"),
+                       lambda d: d["classes"][0].update(colour=1)):
+            bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(v.is_valid(bad))
 
     def test_schemas_reject_what_the_format_forbids(self):
         """The schemas are not vacuous: a wrong node type, a missing key, an extra key fail."""
