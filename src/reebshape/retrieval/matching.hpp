@@ -38,14 +38,16 @@ struct MatchParams {
   /// cost nothing and the distance is normalized by the query's area only.
   bool partial = false;
   /// Chart signature distances (mean |Δ log2 λ| over the bins) are bounded as 1 − exp(−d / scale),
-  /// so that one very different chart cannot outweigh the rest of the shape.
-  double signature_scale = 1.0;
+  /// so that one very different chart cannot outweigh the rest of the shape. This and the two
+  /// weights below were chosen by a sweep on the 200 development shapes (docs/retrieval.md);
+  /// neighbouring values score within 0.02 of them.
+  double signature_scale = 4.0;
   /// Weight of the HBA attributes (area ratio, Morse interval) in the chart cost of reeb_pattern
   /// and hungarian, against 1 − attribute_weight for the unfolding signature.
-  double attribute_weight = 0.0;
+  double attribute_weight = 0.3;
   /// Weight of the D2 distance added to the part distance (reeb_pattern, hungarian, hba):
   /// d = (1 − w) d_parts + w d_D2. 0: parts alone. Ignored when partial (D2 is global).
-  double global_weight = 0.0;
+  double global_weight = 0.4;
 };
 
 struct ChartPair {
