@@ -39,6 +39,8 @@ reebshape_test(segment DEPS reebshape::segment reebshape::fields reebshape::eval
 reebshape_test(eval DEPS reebshape::eval reebshape::io)
 reebshape_test(pipeline DEPS reebshape::pipeline)
 reebshape_test(retrieval DEPS reebshape::retrieval reebshape::eval reebshape::io)
+# The shape library (SQLite): blobs, schema, bad files, crash safety; ranking (retrieval/ranking.hpp).
+reebshape_test(index DEPS reebshape::index)
 # End-to-end tests of the command line (they run the built executable).
 reebshape_test(cli DEPS reebshape nlohmann_json::nlohmann_json)
 reebshape_test(dataset DEPS reebshape nlohmann_json::nlohmann_json)
