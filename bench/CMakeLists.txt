@@ -52,3 +52,9 @@ add_executable(seg_cgal_sdf seg_cgal_sdf.cpp)
 target_compile_options(seg_cgal_sdf PRIVATE ${REEBSHAPE_WARNINGS})
 # Only the reader and the mesh type, like bench_skeleton_cgal.
 target_link_libraries(seg_cgal_sdf PRIVATE reebshape::io reebshape::mesh CGAL::CGAL Threads::Threads)
+
+# Retrieval at library scale: a library of variants of the development shapes and queries against
+# it (bench/run_retrieval.sh runs it after the evaluation of the 200).
+add_executable(bench_retrieval bench_retrieval.cpp)
+target_compile_options(bench_retrieval PRIVATE ${REEBSHAPE_WARNINGS})
+target_link_libraries(bench_retrieval PRIVATE reebshape TBB::tbb fmt::fmt)

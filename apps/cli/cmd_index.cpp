@@ -96,10 +96,35 @@ int run_add(const AddOptions& o, const Context& ctx) {
   return bad_input ? 2 : internal ? 1 : 0;
 }
 
+/// The matching options of `query` and `matrix`, with the library's defaults (MatchParams{}).
+struct MatchOptions {
+  std::string method{match_method_name(MatchParams{}.method)};
+  MatchParams params;
+  MatchParams resolved() const {
+    MatchParams p = params;
+    p.method = method_of(method);
+    return p;
+  }
+};
+
+void add_match_options(CLI::App* cmd, MatchOptions& o) {
+  cmd->add_option("--method", o.method, "reeb-pattern (default), hungarian, hba, d2")->check(CLI::IsMember(kMethods));
+  cmd->add_flag("--partial", o.params.partial, "partial similarity: the query may be a part of a shape");
+  cmd->add_option("--signature-scale", o.params.signature_scale, "chart signature distance scale (default 4)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--attribute-weight", o.params.attribute_weight,
+                  "weight of the HBA attributes in the chart cost, 0..1 (default 0.3)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--global-weight", o.params.global_weight,
+                  "weight of the D2 distance added to the parts' distance, 0..1 (default 0.4)")
+      ->check(CLI::Range(0.0, 1.0));
+}
+
 struct QueryOptions {
-  std::string db, query, method = "reeb-pattern";
-  std::size_t top = 10, prefilter = 0;
-  bool partial = false, json = false;
+  std::string db, query;
+  std::size_t top = 10, prefilter = RankParams{}.prefilter;
+  MatchOptions match;
+  bool json = false;
 };
 
 json query_json(const QueryResult& r, const std::string& db) {
@@ -124,8 +149,8 @@ json query_json(const QueryResult& r, const std::string& db) {
             {"in_library", r.query.in_library},
             {"charts", r.query.signature.charts.size()},
             {"seconds", r.query.seconds}}},
-          {"method", match_method_name(r.params.method)},
-          {"partial", r.params.partial},
+          {"method", match_method_name(r.params.match.method)},
+          {"partial", r.params.match.partial},
           {"prefilter", r.params.prefilter},
           {"candidates", r.candidates},
           {"matched", r.matched},
@@ -148,8 +173,7 @@ int run_query(const QueryOptions& o, const Context& ctx) {
   }
   RankParams params;
   params.top = o.top;
-  params.method = method_of(o.method);
-  params.partial = o.partial;
+  params.match = o.match.resolved();
   params.prefilter = o.prefilter;
   const QueryResult r = query_library(library, std::move(query), params);
   ctx.log->info("signature: {:.3f} s, load: {:.3f} s, rank: {:.3f} s", r.query.seconds, r.load_seconds,
@@ -160,7 +184,7 @@ int run_query(const QueryOptions& o, const Context& ctx) {
   }
   fmt::print("query {} ({} charts{}), {} against {} shapes ({} matched){}\n", r.query.id,
              r.query.signature.charts.size(), r.query.in_library ? ", from the library" : "",
-             match_method_name(params.method), r.candidates, r.matched, params.partial ? ", partial" : "");
+             match_method_name(params.match.method), r.candidates, r.matched, params.match.partial ? ", partial" : "");
   fmt::print("{:>4}  {:>10}  {:<24} {:<16} {}\n", "rank", "distance", "id", "class", "chart pairs (query:target)");
   for (std::size_t k = 0; k < r.hits.size(); ++k) {
     const QueryHit& h = r.hits[k];
@@ -173,8 +197,8 @@ int run_query(const QueryOptions& o, const Context& ctx) {
 }
 
 struct MatrixOptions {
-  std::string db, output, method = "reeb-pattern";
-  bool partial = false;
+  std::string db, output;
+  MatchOptions match;
 };
 
 int run_matrix(const MatrixOptions& o, const Context& ctx) {
@@ -183,10 +207,10 @@ int run_matrix(const MatrixOptions& o, const Context& ctx) {
   const std::vector<ShapeEntry> entries = library.load_signatures();
   if (entries.empty()) throw InputError(fmt::format("{}: no shapes", o.db));
   log_step(ctx, "load", clock);
-  const DistanceMatrix m = distance_matrix(entries, MatchParams{method_of(o.method), o.partial});
+  const DistanceMatrix m = distance_matrix(entries, o.match.resolved());
   write_distance_matrix(o.output, m);
   fmt::print("{}: {}x{} distances ({}) written to {} in {:.1f} s\n", o.db, m.size(), m.size(),
-             match_method_name(method_of(o.method)), o.output, clock.seconds());
+             match_method_name(o.match.resolved().method), o.output, clock.seconds());
   return 0;
 }
 
@@ -265,20 +289,16 @@ Runner add_index_command(CLI::App& app, const Context& ctx) {
   query_cmd->add_option("db", query->db, "the library")->required();
   query_cmd->add_option("query", query->query, "a mesh file, or the id of a shape of the library")->required();
   query_cmd->add_option("--top", query->top, "results shown (0: all; default 10)");
-  query_cmd->add_flag("--partial", query->partial, "partial similarity: the query may be a part of a shape");
-  query_cmd->add_option("--method", query->method, "reeb-pattern (default), hungarian, hba, d2")
-      ->check(CLI::IsMember(kMethods));
+  add_match_options(query_cmd, query->match);
   query_cmd->add_option("--prefilter", query->prefilter,
-                        "match exactly only the N shapes nearest by D2 (default 0: all)");
+                        fmt::format("match exactly only the N shapes nearest by D2 (0: all; default {})", RankParams{}.prefilter));
   query_cmd->add_flag("--json", query->json, "print the results as JSON (reebshape.index-query/1)");
 
   auto matrix = std::make_shared<MatrixOptions>();
   CLI::App* matrix_cmd = app.add_subcommand("matrix", "all pairwise distances as CSV (row = query)");
   matrix_cmd->add_option("db", matrix->db, "the library")->required();
   matrix_cmd->add_option("-o,--output", matrix->output, "distances.csv to write")->required();
-  matrix_cmd->add_option("--method", matrix->method, "reeb-pattern (default), hungarian, hba, d2")
-      ->check(CLI::IsMember(kMethods));
-  matrix_cmd->add_flag("--partial", matrix->partial, "partial similarity (the matrix is then not symmetric)");
+  add_match_options(matrix_cmd, matrix->match);
 
   auto db = std::make_shared<std::string>();
   auto ids = std::make_shared<std::vector<std::string>>();

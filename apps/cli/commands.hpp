@@ -22,5 +22,7 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx);
 Runner add_segment_command(CLI::App& app, const Context& ctx);
 Runner add_segment_all_command(CLI::App& app, const Context& ctx);
 Runner add_eval_seg_command(CLI::App& app, const Context& ctx);
+Runner add_index_command(CLI::App& app, const Context& ctx);
+Runner add_eval_retrieval_command(CLI::App& app, const Context& ctx);
 
 }  // namespace reebshape::cli

@@ -40,7 +40,7 @@ TEST(Ranking, NearestFirstWithPairsAndTop) {
   }
   p.top = 0;
   EXPECT_EQ(rank_shapes(query, e, p).results.size(), 30u);
-  p.method = MatchMethod::d2;
+  p.match.method = MatchMethod::d2;
   for (const RankedShape& x : rank_shapes(query, e, p).results) EXPECT_TRUE(x.pairs.empty());
 }
 
@@ -48,7 +48,7 @@ TEST(Ranking, TiesAreBrokenById) {
   // The same signature under several ids: equal distances, listed by id whatever the input order.
   std::vector<ShapeEntry> e;
   for (const char* id : {"delta", "alpha", "charlie", "bravo"}) e.push_back({id, "", synthetic_signature(5)});
-  const Ranking r = rank_shapes(synthetic_signature(6), e, RankParams{0, MatchMethod::hungarian, false, 0});
+  const Ranking r = rank_shapes(synthetic_signature(6), e, RankParams{0, {.method = MatchMethod::hungarian}, 0});
   ASSERT_EQ(r.results.size(), 4u);
   const char* expected[] = {"alpha", "bravo", "charlie", "delta"};
   for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(e[r.results[k].entry].id, expected[k]);
@@ -81,7 +81,7 @@ TEST(Ranking, SameResultsOnOneThreadAndMany) {
   const auto run = [&](int threads) {
     tbb::task_arena arena(threads);
     return arena.execute([&] {
-      const Ranking r = rank_shapes(query, e, RankParams{0, MatchMethod::reeb_pattern, true, 0});
+      const Ranking r = rank_shapes(query, e, RankParams{0, {.method = MatchMethod::reeb_pattern, .partial = true}, 0});
       const DistanceMatrix m = distance_matrix(e, MatchParams{MatchMethod::hba, false});
       std::vector<double> out = m.values;
       for (const RankedShape& x : r.results) {

@@ -56,7 +56,7 @@ Ranking rank_shapes(const ShapeSignature& query, std::span<const ShapeEntry> ent
   ranking.matched = candidates.size();
 
   // Distances alone first (no pairs kept), then the pairs of the results kept only.
-  const MatchParams match{params.method, params.partial};
+  const MatchParams& match = params.match;
   std::vector<double> distance(entries.size(), std::nan(""));
   detail::parallel_blocks(candidates.size(), 4, [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k)
@@ -73,7 +73,7 @@ Ranking rank_shapes(const ShapeSignature& query, std::span<const ShapeEntry> ent
       RankedShape& r = ranking.results[k];
       r.entry = candidates[k];
       r.distance = distance[r.entry];
-      if (params.method != MatchMethod::d2)
+      if (params.match.method != MatchMethod::d2)
         r.pairs = match_shapes(query, entries[r.entry].signature, match).pairs;
     }
   });

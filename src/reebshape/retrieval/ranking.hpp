@@ -37,8 +37,7 @@ struct ShapeEntry {
 
 struct RankParams {
   std::size_t top = 10;  ///< results kept; 0 = all candidates
-  MatchMethod method = MatchMethod::reeb_pattern;
-  bool partial = false;  ///< MatchParams::partial: the query may be a part of the target
+  MatchParams match;     ///< the method, partial similarity and the chart cost's weights
   std::size_t prefilter = 0;  ///< D2-nearest candidates kept for exact matching; 0 = all
 };
 
