@@ -20,7 +20,12 @@
 #include "reebshape/index/shape_library.hpp"
 #include "reebshape/io/distance_matrix.hpp"
 #include "reebshape/io/read_mesh.hpp"
+#include "reebshape/io/write_mesh.hpp"
 #include "reebshape/retrieval/ranking.hpp"
+#if REEBSHAPE_HAVE_RENDER
+#include "reebshape/render/montage.hpp"
+#include "render_options.hpp"
+#endif
 
 namespace reebshape::cli {
 namespace {
@@ -125,6 +130,11 @@ struct QueryOptions {
   std::size_t top = 10, prefilter = RankParams{}.prefilter;
   MatchOptions match;
   bool json = false;
+  std::string png;
+  std::size_t png_results = 4;
+#if REEBSHAPE_HAVE_RENDER
+  PictureOptions picture{.view = "iso", .size = "360x360"};
+#endif
 };
 
 json query_json(const QueryResult& r, const std::string& db) {
@@ -158,6 +168,47 @@ json query_json(const QueryResult& r, const std::string& db) {
           {"results", std::move(hits)}};
 }
 
+#if REEBSHAPE_HAVE_RENDER
+/// The query and its first results side by side, each chart of the query in its own colour and
+/// every chart matched to it in that colour (like figure 9 of Tierny et al. 2009); charts left
+/// unmatched are grey. The meshes are read again from their recorded paths and their charts
+/// recomputed (deterministic, so chart indices are those of the stored signatures).
+void write_query_picture(const QueryResult& r, const QueryOptions& o) {
+  const auto charts_of = [](const std::string& path, std::size_t expected) {
+    const Mesh mesh = read_mesh(path).mesh;
+    ShapeCharts charts = compute_shape_charts(mesh);
+    if (charts.signature.charts.size() != expected)
+      throw InputError(fmt::format("{}: {} charts now, {} in the library: the file changed since it was indexed",
+                                   path, charts.signature.charts.size(), expected));
+    return std::pair{mesh, std::move(charts.face_chart)};
+  };
+  RenderParams params;
+  apply_picture_options(o.picture, params);
+  params.show_legend = false;
+  std::vector<MontageTile> tiles;
+  {
+    auto [mesh, face_chart] = charts_of(r.query.path, r.query.signature.charts.size());
+    params.face_labels.assign(face_chart.begin(), face_chart.end());  // chart c has colour c
+    for (std::int32_t& l : params.face_labels) l = l == static_cast<std::int32_t>(kInvalid) ? -1 : l;
+    tiles.push_back({render_mesh(mesh, params), fmt::format("query {}", r.query.id)});
+  }
+  for (std::size_t k = 0; k < r.hits.size() && k < o.png_results; ++k) {
+    const QueryHit& h = r.hits[k];
+    const Mesh mesh = read_mesh(h.path).mesh;
+    const ShapeCharts target = compute_shape_charts(mesh);
+    std::vector<std::int32_t> colour(target.signature.charts.size(), -1);
+    for (const ChartPair& p : h.pairs)
+      if (p.target_chart < colour.size()) colour[p.target_chart] = static_cast<std::int32_t>(p.query_chart);
+    params.face_labels.assign(mesh.face_count(), -1);
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+      if (target.face_chart[f] != kInvalid) params.face_labels[f] = colour[target.face_chart[f]];
+    tiles.push_back({render_mesh(mesh, params), fmt::format("{}. {} ({}) {:.4f}", k + 1, h.id, h.cls.empty() ? "-" : h.cls, h.distance)});
+  }
+  const std::vector<std::uint8_t> png = encode_png(render_montage(tiles));
+  write_file_atomically(o.png, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+#endif
+
 int run_query(const QueryOptions& o, const Context& ctx) {
   const ShapeLibrary library = open_library(o.db, OpenMode::read_only);
   // A mesh file when there is one by that name, else a shape of the library.
@@ -178,6 +229,9 @@ int run_query(const QueryOptions& o, const Context& ctx) {
   const QueryResult r = query_library(library, std::move(query), params);
   ctx.log->info("signature: {:.3f} s, load: {:.3f} s, rank: {:.3f} s", r.query.seconds, r.load_seconds,
                 r.rank_seconds);
+#if REEBSHAPE_HAVE_RENDER
+  if (!o.png.empty()) write_query_picture(r, o);
+#endif
   if (o.json) {
     fmt::print("{}\n", query_json(r, o.db).dump(1));
     return 0;
@@ -293,6 +347,13 @@ Runner add_index_command(CLI::App& app, const Context& ctx) {
   query_cmd->add_option("--prefilter", query->prefilter,
                         fmt::format("match exactly only the N shapes nearest by D2 (0: all; default {})", RankParams{}.prefilter));
   query_cmd->add_flag("--json", query->json, "print the results as JSON (reebshape.index-query/1)");
+#if REEBSHAPE_HAVE_RENDER
+  query_cmd->add_option("--png", query->png,
+                        "picture: the query and its first results, matched charts in the same colour");
+  query_cmd->add_option("--png-results", query->png_results, "results in the picture (default 4)")
+      ->check(CLI::Range(1, 16));
+  add_picture_options(*query_cmd, query->picture, "--png ");
+#endif
 
   auto matrix = std::make_shared<MatrixOptions>();
   CLI::App* matrix_cmd = app.add_subcommand("matrix", "all pairwise distances as CSV (row = query)");
