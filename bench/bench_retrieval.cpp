@@ -4,6 +4,7 @@
 // Also what the prefilter costs in NN / FT on the development shapes themselves.
 //
 //   bench_retrieval SHAPES_DIR DB [--count N] [--queries Q] [--prefilter K ...]
+//   bench_retrieval SHAPES_DIR --unfoldings   (the three unfoldings compared on the 200; no library)
 // SHAPES_DIR is shapes-dev's shapes/ folder (meshes/<id>.off, classes.csv). The library is built
 // once (resumable: variants already in DB are kept) in batches of 100, one transaction each.
 // Output: a Markdown table on stdout (docs/benchmarks.md, "Retrieval at scale").
@@ -53,13 +54,44 @@ ShapeVariantParams variant_params(std::size_t i, std::size_t bases) {
           .noise = round % 2 == 1 ? 0.003 : 0.0};
 }
 
+/// Every development shape a query against the other 199, signatures computed with each
+/// unfolding, for the matchings that use the signatures.
+int compare_unfoldings(const fs::path& shapes) {
+  const std::vector<ModelClass> classes = read_model_classes(shapes / "classes.csv");
+  std::vector<Mesh> meshes(classes.size());
+  tbb::parallel_for(std::size_t{0}, classes.size(), [&](std::size_t i) {
+    meshes[i] = read_mesh(shapes / "meshes" / (classes[i].id + ".off")).mesh;
+  });
+  std::printf("| unfolding | matching | NN | FT | ST | DCG | median s per signature |\n|---|---|---|---|---|---|---|\n");
+  for (UnfoldingMethod unfold : {UnfoldingMethod::tutte, UnfoldingMethod::mean_value, UnfoldingMethod::harmonic}) {
+    SignatureParams params;
+    params.unfold.method = unfold;
+    std::vector<ShapeEntry> entries(classes.size());
+    std::vector<double> seconds(classes.size());
+    tbb::parallel_for(std::size_t{0}, classes.size(), [&](std::size_t i) {
+      const auto t = std::chrono::steady_clock::now();
+      entries[i] = {classes[i].id, classes[i].cls, compute_shape_signature(meshes[i], params)};
+      seconds[i] = seconds_since(t);
+    });
+    for (MatchMethod method : {MatchMethod::reeb_pattern, MatchMethod::hungarian}) {
+      const RetrievalEvaluation e = evaluate_retrieval(distance_matrix(entries, {.method = method}), classes);
+      std::printf("| %s | %s | %.3f | %.3f | %.3f | %.3f | %.3f |\n", std::string(unfolding_method_name(unfold)).c_str(),
+                  std::string(match_method_name(method)).c_str(), e.overall.nn, e.overall.ft, e.overall.st,
+                  e.overall.dcg, median(seconds));
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_retrieval SHAPES_DIR DB [--count N] [--queries Q] [--prefilter K ...]\n");
+    std::fprintf(stderr, "usage: bench_retrieval SHAPES_DIR DB [--count N] [--queries Q] [--prefilter K ...]\n"
+                         "       bench_retrieval SHAPES_DIR --unfoldings\n");
     return 2;
   }
+  if (std::string(argv[2]) == "--unfoldings") return compare_unfoldings(argv[1]);
   const fs::path shapes = argv[1], db = argv[2];
   std::size_t count = 10000, queries = 40;
   std::vector<std::size_t> prefilters;

@@ -12,6 +12,7 @@
 #   index: `reebshape index add OUT/dev.db <200 meshes> --classes classes.csv -j 2` (timed: shapes/s)
 #   eval:  per method, `reebshape index matrix` then `reebshape eval-retrieval` (OUT/<method>.json,
 #          .txt, pr_<method>.png); also the parts alone (--global-weight 0) and the three unfoldings
+#          (bench_retrieval --unfoldings: OUT/unfoldings.md)
 #   scale: bench_retrieval with COUNT variants (default 10000; resumable: OUT/library_<COUNT>.db)
 #
 # Usage: bench/run_retrieval.sh BUILD_DIR OUT_DIR   (environment: COUNT, NO_BUILD=1, STEPS)
@@ -77,7 +78,7 @@ evaluate() {  # name, then the options of `index matrix`
   "$CLI" eval-retrieval --distances "$OUT/$name.csv" --classes "$SHAPES/classes.csv" -o "$OUT/$name.json" \
     --png "$OUT/pr_$name.png" >"$OUT/$name.txt"
   printf '%-26s ' "$name"
-  grep -m1 -i "overall" "$OUT/$name.txt" || tail -1 "$OUT/$name.txt"
+  grep -m1 "mean of queries" "$OUT/$name.txt"
 }
 
 run_eval() {
@@ -87,6 +88,7 @@ run_eval() {
   for method in reeb-pattern hungarian hba; do
     evaluate "$method-parts" --method "$method" --global-weight 0
   done
+  "$BUILD/bench/bench_retrieval" "$SHAPES" --unfoldings | tee "$OUT/unfoldings.md"
 }
 
 run_scale() {
