@@ -6,8 +6,10 @@ set(REEBSHAPE_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/reebshape)
 
 # NO_EXTRAS: no LTO of the module (the static libraries are not LTO objects, and it only slows
 # the link) and no strip.
-pybind11_add_module(_reebshape MODULE NO_EXTRAS src/module.cpp)
-target_link_libraries(_reebshape PRIVATE reebshape nlohmann_json::nlohmann_json fmt::fmt)
+pybind11_add_module(_reebshape MODULE NO_EXTRAS src/module.cpp src/retrieval.cpp)
+# retrieval.cpp: signatures, matching and the shape library (retrieval and index).
+target_link_libraries(_reebshape PRIVATE reebshape reebshape::retrieval reebshape::index nlohmann_json::nlohmann_json
+                                         fmt::fmt)
 # Glue code, as the CLI: -O1 (the time is spent in the library).
 target_compile_options(_reebshape PRIVATE ${REEBSHAPE_WARNINGS} ${REEBSHAPE_GLUE_OPTIMIZATION})
 target_compile_definitions(_reebshape PRIVATE REEBSHAPE_HAVE_RENDER=$<BOOL:${REEBSHAPE_RENDER}>

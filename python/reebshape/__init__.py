@@ -18,6 +18,14 @@ stages. Their ``to_json()`` is the document the CLI writes (reebshape.reebgraph/
 .segmentation/1). Arrays are read-only numpy views of the C++ data (their base keeps it alive);
 see each attribute's doc for where a copy is made.
 
+Retrieval by parts (Tierny et al. 2007, 2009; as ``reebshape index``):
+
+>>> sig = rs.signature("data/hand/hand_lowres.obj")  # sig.kinds, sig.area_ratio, sig.distortion
+>>> rs.distance(sig, rs.signature(m))                # or rs.match(a, b).pairs: matched charts
+>>> with rs.Library("shapes.db", "create") as lib:   # an SQLite shape library
+...     lib.add(["data/hand/hand_lowres.obj", "data/torus/torus.obj"], classes="demo")
+...     hits = lib.query("hand_lowres", top=5)        # QueryHit: id, cls, distance, pairs
+
 Errors: bad input raises InputError (a ValueError, and an Error) with the CLI's one-line
 message; other failures raise Error (a RuntimeError).
 """
@@ -27,6 +35,7 @@ import textwrap as _textwrap
 
 from . import _reebshape as _rs
 from ._reebshape import (  # noqa: F401  (the public names)
+    AddOutcome,
     Bone,
     Constriction,
     ContourMeasures,
@@ -40,15 +49,24 @@ from ._reebshape import (  # noqa: F401  (the public names)
     InputError,
     Joint,
     JunctionCut,
+    Library,
+    Match,
     Mesh,
+    QueryHit,
     Segment,
     Segmentation,
     SegmentationLevel,
+    ShapeRecord,
+    Signature,
     Skeleton,
     SkeletonArc,
     SkeletonNode,
+    charts,
+    distance,
+    match,
     polygon_labels,
     read_mesh,
+    signature,
     triangle_labels,
 )
 
@@ -60,6 +78,10 @@ INVALID = _rs.INVALID
 SKELETON_SIMPLIFY_PERSISTENCE = _rs.SKELETON_SIMPLIFY_PERSISTENCE
 #: The field names compute_field() and the `field` arguments accept.
 FIELD_KINDS = tuple(_rs.FIELD_KINDS)
+#: The `method` names of match(), distance(), Library.query() and Library.matrix().
+MATCH_METHODS = tuple(_rs.MATCH_METHODS)
+#: The `unfold` names of signature() and charts().
+UNFOLD_METHODS = tuple(_rs.UNFOLD_METHODS)
 
 if _rs.HAVE_RENDER:
     from ._reebshape import render  # noqa: F401

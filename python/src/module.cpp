@@ -1280,4 +1280,6 @@ face. isolines: draw this many level lines of the scalar.)doc");
       },
       py::arg("mesh"), py::arg("labels"),
       "Per triangle, its source polygon's label (the inverse on label files).");
+
+  void bind_retrieval(py::module_&); bind_retrieval(m);  // retrieval.cpp: signatures, the shape library
 }
