@@ -30,19 +30,8 @@ STEPS=${STEPS:-index eval scale}
 case "$BUILD" in /*) ;; *) BUILD=$ROOT/$BUILD ;; esac
 case "$OUT" in /*) ;; *) OUT=$PWD/$OUT ;; esac
 
-ARCHIVE=$ROOT/../shared/data/research/shapes-dev.tar.xz
-SHAPES_DIR=$BUILD/bench/shapes-dev
-SHAPES=$SHAPES_DIR/shapes
-if [ ! -f "$SHAPES_DIR/.unpacked" ]; then
-  if [ ! -f "$ARCHIVE" ]; then
-    echo "run_retrieval: no $ARCHIVE (../shared/data absent): nothing to do" >&2
-    exit 0
-  fi
-  echo "run_retrieval: unpacking $ARCHIVE into $SHAPES_DIR" >&2
-  mkdir -p "$SHAPES_DIR"
-  tar -xJf "$ARCHIVE" -C "$SHAPES_DIR"
-  echo ok >"$SHAPES_DIR/.unpacked"
-fi
+. bench/shapes_dev.sh
+unpack_shapes_dev run_retrieval "$BUILD" || exit 0
 mkdir -p "$OUT"
 
 if [ -z "${NO_BUILD:-}" ]; then

@@ -35,21 +35,8 @@ JOBS=${JOBS:-2}
 case "$BUILD" in /*) ;; *) BUILD=$ROOT/$BUILD ;; esac
 case "$OUT" in /*) ;; *) OUT=$PWD/$OUT ;; esac
 
-ARCHIVE=$ROOT/../shared/data/research/shapes-dev.tar.xz
-SHAPES_DIR=$BUILD/bench/shapes-dev
-SHAPES=$SHAPES_DIR/shapes
-
-# ---- data
-if [ ! -f "$SHAPES_DIR/.unpacked" ]; then
-  if [ ! -f "$ARCHIVE" ]; then
-    echo "run_segmentation: no $ARCHIVE (../shared/data absent): nothing to do" >&2
-    exit 0
-  fi
-  echo "run_segmentation: unpacking $ARCHIVE into $SHAPES_DIR" >&2
-  mkdir -p "$SHAPES_DIR"
-  tar -xJf "$ARCHIVE" -C "$SHAPES_DIR"
-  echo ok >"$SHAPES_DIR/.unpacked"
-fi
+. bench/shapes_dev.sh
+unpack_shapes_dev run_segmentation "$BUILD" || exit 0
 if [ ! -d "$SHAPES/seg" ] || [ ! -d "$SHAPES/meshes" ]; then
   echo "run_segmentation: $SHAPES has no seg/ and meshes/ folders" >&2
   exit 1

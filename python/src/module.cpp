@@ -34,6 +34,7 @@
 #include "reebshape/io/read_mesh.hpp"
 #include "reebshape/mesh/polygon_labels.hpp"
 #include "reebshape/pipeline/pipeline.hpp"
+#include "numpy_views.hpp"
 #if REEBSHAPE_HAVE_RENDER
 #include "reebshape/render/render.hpp"
 #endif
@@ -43,6 +44,7 @@ namespace py = pybind11;
 namespace {
 
 using namespace reebshape;
+using namespace reebshape::python;
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && std::is_standard_layout_v<Vec3>,
               "Vec3 must be three packed doubles to be shared with numpy as an (n, 3) array");
@@ -89,33 +91,10 @@ struct SegmentationHandle {
 // ---------------------------------------------------------------------------------------------
 // numpy views
 
-/// A read-only numpy array over `data` (no copy); `base` keeps the memory alive.
-template <class T>
-py::array view(const T* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides,
-               py::handle base) {
-  py::array a(py::dtype::of<T>(), std::move(shape), std::move(strides), data, base);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
-}
-
-template <class T>
-py::array vector_view(const std::vector<T>& v, py::handle base) {
-  return view(v.data(), {static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, base);
-}
-
 /// An (n, 3) float64 view of points.
 py::array points_view(const std::vector<Vec3>& v, py::handle base) {
   return view(reinterpret_cast<const double*>(v.data()), {static_cast<py::ssize_t>(v.size()), 3},
               {static_cast<py::ssize_t>(sizeof(Vec3)), static_cast<py::ssize_t>(sizeof(double))}, base);
-}
-
-/// A numpy array that owns a vector moved into it (for data made by the call: no copy either).
-template <class T>
-py::array owning_array(std::vector<T> v) {
-  auto* heap = new std::vector<T>(std::move(v));
-  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array_t<T>({static_cast<py::ssize_t>(heap->size())}, {static_cast<py::ssize_t>(sizeof(T))},
-                        heap->data(), owner);
 }
 
 py::tuple vec3_tuple(Vec3 p) {
@@ -131,12 +110,6 @@ py::object to_python(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
-/// os.fspath(x) when x is a str or a path-like object, else nullopt.
-std::optional<std::string> as_path(py::handle x) {
-  if (py::isinstance<py::str>(x)) return x.cast<std::string>();
-  if (py::hasattr(x, "__fspath__")) return py::module_::import("os").attr("fspath")(x).cast<std::string>();
-  return std::nullopt;
-}
 
 std::string shape_text(const py::array& a) {
   std::string s = "(";

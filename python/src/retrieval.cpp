@@ -42,30 +42,19 @@
 #include "reebshape/retrieval/matching.hpp"
 #include "reebshape/retrieval/ranking.hpp"
 #include "reebshape/retrieval/signature.hpp"
+#include "numpy_views.hpp"
 
 namespace py = pybind11;
 
 namespace {
 
 using namespace reebshape;
+using namespace reebshape::python;
 
 using SignaturePtr = std::shared_ptr<ShapeSignature>;
 
 // ---------------------------------------------------------------------------------------------
-// numpy views (as module.cpp's)
-
-template <class T>
-py::array view(const T* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides,
-               py::handle base) {
-  py::array a(py::dtype::of<T>(), std::move(shape), std::move(strides), data, base);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
-}
-
-template <class T>
-py::array vector_view(const std::vector<T>& v, py::handle base) {
-  return view(v.data(), {static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, base);
-}
+// numpy views (numpy_views.hpp has those module.cpp shares)
 
 /// A (n,) view of one member of each record of `v` (strided over the records).
 template <class T, class S>
@@ -85,26 +74,6 @@ py::array pairs_view(const std::vector<ChartPair>& pairs, py::handle base) {
 }
 py::array pair_distances_view(const std::vector<ChartPair>& pairs, py::handle base) {
   return member_view(pairs, &ChartPair::distance, base);
-}
-
-/// A numpy array that owns a vector moved into it, of the given shape (row-major).
-template <class T>
-py::array owning_array(std::vector<T> v, std::vector<py::ssize_t> shape) {
-  auto* heap = new std::vector<T>(std::move(v));
-  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  std::vector<py::ssize_t> strides(shape.size());
-  py::ssize_t stride = sizeof(T);
-  for (std::size_t i = shape.size(); i-- > 0;) {
-    strides[i] = stride;
-    stride *= shape[i];
-  }
-  return py::array_t<T>(std::move(shape), std::move(strides), heap->data(), owner);
-}
-
-std::optional<std::string> as_path(py::handle x) {
-  if (py::isinstance<py::str>(x)) return x.cast<std::string>();
-  if (py::hasattr(x, "__fspath__")) return py::module_::import("os").attr("fspath")(x).cast<std::string>();
-  return std::nullopt;
 }
 
 std::string repr_text(py::handle x) {
