@@ -64,8 +64,7 @@ ChartSignature chart_signature(const ReebChart& chart, const ReebGraph& graph, d
     // The extremum is the end of f farther from the boundary.
     double boundary_f = 0;
     std::size_t count = 0;
-    const Topology topology = compute_topology(m);
-    for (std::uint32_t v : topology.boundary_loops[0]) boundary_f += chart.values[v], ++count;
+    for (std::uint32_t v : unfolding.loops[0]) boundary_f += chart.values[v], ++count;
     boundary_f /= static_cast<double>(std::max<std::size_t>(count, 1));
     reversed = std::abs(boundary_f - lo) < std::abs(boundary_f - hi);
   } else if (unfolding.ok) {

@@ -254,6 +254,7 @@ ChartUnfolding unfold_chart(const Mesh& chart, std::span<const double> f, const 
     for (std::uint32_t v : loop) fixed[v] = true;
 
   const InteriorSystem system = weight_system(chart, fixed, params.method);
+  out.loops = topology.boundary_loops;
   if (disk) {
     place_loop(chart, topology.boundary_loops[0], 1.0, 0.0, true, uv);
     if (!solve_interior(system, params.method, uv)) {
@@ -302,6 +303,7 @@ ChartUnfolding unfold_chart(const Mesh& chart, std::span<const double> f, const 
   }
   out.ok = true;
   out.uv = std::move(best_uv);
+  if (!first_outer) std::swap(out.loops[0], out.loops[1]);
   return out;
 }
 

@@ -50,6 +50,8 @@ struct ChartUnfolding {
   std::uint32_t boundary_loops = 0;
   int euler_characteristic = 0;
   double inner_radius = 0;  ///< annulus: ρ; disk: 0
+  /// The chart's boundary loops (Topology::boundary_loops), the outer one first when ok.
+  std::vector<std::vector<std::uint32_t>> loops;
   std::vector<std::array<double, 2>> uv;  ///< per chart vertex (when ok)
 };
 
