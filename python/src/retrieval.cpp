@@ -500,6 +500,14 @@ one back (bit for bit); pickling goes through them.)doc")
           },
           "per chart, \"disk\", \"annulus\" or \"other\"")
       .def_property_readonly(
+          "on_boundary",
+          [](const ShapeSignature& s) {
+            std::vector<bool> b;
+            for (const ChartSignature& c : s.charts) b.push_back(c.on_boundary);
+            return b;
+          },
+          "per chart, whether it touches a boundary edge of the input (left out of partial queries)")
+      .def_property_readonly(
           "area_ratio",
           [](py::object self) {
             return member_view(self.cast<const ShapeSignature&>().charts, &ChartSignature::area_ratio, self);

@@ -56,6 +56,7 @@ inline ShapeSignature synthetic_signature(std::uint64_t seed, std::uint32_t char
     chart.upper_node = c + 1;
     chart.kind = c == 0 || c + 1 == charts ? ChartKind::disk : ChartKind::annulus;
     chart.area_ratio = 1.0 / charts;
+    chart.on_boundary = (seed + c) % 3 == 0;  // both values, for the blob round trips
     chart.f_lower = s.node_f[c];
     chart.f_upper = s.node_f[c + 1];
     for (std::uint32_t b = 0; b < bins; ++b) chart.distortion.push_back(static_cast<float>(u(rng) - 0.5));

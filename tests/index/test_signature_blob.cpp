@@ -2,6 +2,8 @@
 // InputError at the right byte for every kind of malformed blob.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <bit>
 #include <cstring>
 #include <limits>
@@ -11,6 +13,12 @@
 
 namespace reebshape::test {
 namespace {
+
+/// The same floats bit for bit (memcmp would be handed null for empty vectors).
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](float x, float y) { return std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y); });
+}
 
 void expect_same(const ShapeSignature& a, const ShapeSignature& b) {
   ASSERT_EQ(a.node_count, b.node_count);
@@ -24,14 +32,15 @@ void expect_same(const ShapeSignature& a, const ShapeSignature& b) {
     EXPECT_EQ(x.lower_node, y.lower_node);
     EXPECT_EQ(x.upper_node, y.upper_node);
     EXPECT_EQ(x.kind, y.kind);
+    EXPECT_EQ(x.on_boundary, y.on_boundary);
     EXPECT_EQ(std::bit_cast<std::uint64_t>(x.area_ratio), std::bit_cast<std::uint64_t>(y.area_ratio));
     EXPECT_EQ(std::bit_cast<std::uint64_t>(x.f_lower), std::bit_cast<std::uint64_t>(y.f_lower));
     EXPECT_EQ(std::bit_cast<std::uint64_t>(x.f_upper), std::bit_cast<std::uint64_t>(y.f_upper));
     ASSERT_EQ(x.distortion.size(), y.distortion.size());
-    EXPECT_EQ(std::memcmp(x.distortion.data(), y.distortion.data(), 4 * x.distortion.size()), 0);
+    EXPECT_TRUE(same_bits(x.distortion, y.distortion));
   }
   ASSERT_EQ(a.d2.size(), b.d2.size());
-  EXPECT_EQ(std::memcmp(a.d2.data(), b.d2.data(), 4 * a.d2.size()), 0);
+  EXPECT_TRUE(same_bits(a.d2, b.d2));
   EXPECT_EQ(std::bit_cast<std::uint64_t>(a.area), std::bit_cast<std::uint64_t>(b.area));
   EXPECT_EQ(a.faces, b.faces);
   EXPECT_EQ(a.genus_loops, b.genus_loops);
@@ -143,8 +152,11 @@ TEST(SignatureBlob, MalformedFieldsNameTheirByte) {
   b[chart + 12] = 3;
   expect_bad(b, std::to_string(chart + 12), "unknown chart kind 3");
   b = blob();
-  b[chart + 13] = 1;
-  expect_bad(b, std::to_string(chart + 13), "padding");
+  b[chart + 13] = 2;
+  expect_bad(b, std::to_string(chart + 13), "unknown chart flags 0x2");
+  b = blob();
+  b[chart + 14] = 1;
+  expect_bad(b, std::to_string(chart + 14), "padding");
   b = blob();
   put_u32(b, chart + 40, 1000);
   expect_bad(b, std::to_string(chart + 40), "distortion bins");

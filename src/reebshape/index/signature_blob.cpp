@@ -12,6 +12,11 @@
 #include "reebshape/common/error.hpp"
 
 namespace reebshape {
+
+namespace {
+/// Bit 0 of a chart's flags byte: ChartSignature::on_boundary.
+constexpr std::uint8_t kChartOnBoundary = 1;
+}  // namespace
 namespace {
 
 constexpr std::uint8_t kMagic[4] = {'R', 'S', 'S', 'G'};
@@ -139,7 +144,8 @@ std::vector<std::uint8_t> encode_signature(const ShapeSignature& s) {
     w.u32(c.lower_node);
     w.u32(c.upper_node);
     w.u8(static_cast<std::uint8_t>(c.kind));
-    w.u8(0), w.u8(0), w.u8(0);
+    w.u8(c.on_boundary ? kChartOnBoundary : 0);
+    w.u8(0), w.u8(0);
     require_finite(c.area_ratio, "chart area ratio");
     require_finite(c.f_lower, "chart f");
     require_finite(c.f_upper, "chart f");
@@ -215,8 +221,11 @@ ShapeSignature decode_signature(std::span<const std::uint8_t> bytes) {
     const std::uint8_t kind = r.u8("chart kind");
     if (kind > static_cast<std::uint8_t>(ChartKind::other)) r.fail(kind_at, fmt::format("unknown chart kind {}", kind));
     c.kind = static_cast<ChartKind>(kind);
-    for (int i = 0; i < 3; ++i)
-      if (r.u8("padding") != 0) r.fail(kind_at + 1 + i, "padding byte is not 0");
+    const std::uint8_t chart_flags = r.u8("chart flags");
+    if (chart_flags & ~kChartOnBoundary) r.fail(kind_at + 1, fmt::format("unknown chart flags 0x{:x}", chart_flags));
+    c.on_boundary = chart_flags & kChartOnBoundary;
+    for (int i = 0; i < 2; ++i)
+      if (r.u8("padding") != 0) r.fail(kind_at + 2 + i, "padding byte is not 0");
     c.area_ratio = r.f64("chart area ratio");
     if (c.area_ratio < 0) r.fail(r.offset() - 8, "negative chart area ratio");
     c.f_lower = r.f64("chart f");

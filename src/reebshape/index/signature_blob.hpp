@@ -17,7 +17,7 @@
 /// 40      8·n   f64 node_f[node_count]
 ///   then chart_count charts, each 44 + 4·bins bytes:
 ///         4·3   u32 arc, lower_node, upper_node
-///         1+3   u8 kind (0 disk, 1 annulus, 2 other), 3 zero bytes
+///         1+1+2 u8 kind (0 disk, 1 annulus, 2 other), u8 flags (bit 0: on_boundary), 2 zero bytes
 ///         8·3   f64 area_ratio, f_lower, f_upper
 ///         4     u32 bins
 ///         4·b   f32 distortion[bins]

@@ -300,7 +300,26 @@ double normalizer(const ShapeSignature& q, const ShapeSignature& t, bool partial
   return total > 0 ? total : 1.0;
 }
 
-ShapeMatch match_impl(const ShapeSignature& q, const ShapeSignature& t, const MatchParams& params, bool keep_pairs) {
+/// A partial query whose charts on the input's boundary (pieces of a cut, whose shape says where
+/// the cut ran, not what the part is) weigh nothing; they stay in its graph, whose structure the
+/// pattern matching follows. The query itself when every chart is on the boundary.
+ShapeSignature without_cut_charts(const ShapeSignature& q) {
+  ShapeSignature out = q;
+  bool intact = false;
+  for (ChartSignature& c : out.charts) {
+    if (c.on_boundary) c.area_ratio = 0;
+    intact = intact || (!c.on_boundary && c.area_ratio > 0);
+  }
+  return intact ? out : q;
+}
+
+ShapeMatch match_impl(const ShapeSignature& query, const ShapeSignature& t, const MatchParams& given, bool keep_pairs) {
+  // Partial: area shares and Morse intervals are fractions of different wholes, so only the
+  // unfolding signatures (normalized per chart) compare; charts cut by the boundary weigh nothing.
+  const ShapeSignature filtered = given.partial ? without_cut_charts(query) : ShapeSignature{};
+  const ShapeSignature& q = given.partial ? filtered : query;
+  MatchParams params = given;
+  if (params.partial) params.attribute_weight = 0;
   ShapeMatch out;
   std::vector<ChartPair>* pairs = keep_pairs ? &out.pairs : nullptr;
   switch (params.method) {
@@ -316,6 +335,8 @@ ShapeMatch match_impl(const ShapeSignature& q, const ShapeSignature& t, const Ma
   out.distance /= normalizer(q, t, params.partial);
   if (params.global_weight > 0 && !params.partial)
     out.distance = (1 - params.global_weight) * out.distance + params.global_weight * d2_distance(q, t);
+  // Charts that weigh nothing are not matched parts.
+  std::erase_if(out.pairs, [&](const ChartPair& p) { return !(q.charts[p.query_chart].area_ratio > 0); });
   std::sort(out.pairs.begin(), out.pairs.end(),
             [](const ChartPair& a, const ChartPair& b) { return a.query_chart < b.query_chart; });
   return out;

@@ -205,10 +205,16 @@ ShapeCharts compute_shape_charts(const Mesh& mesh, const SignatureParams& params
   const std::int64_t loops = graph.loop_count();
   sig.genus_loops = static_cast<std::uint32_t>(std::max<std::int64_t>(loops, 0));
 
+  std::vector<std::uint8_t> face_on_boundary(mesh.face_count(), 0);
+  for (std::uint32_t e : run.topology.boundary_edges)
+    for (std::uint32_t f : run.topology.edge_faces.row(e)) face_on_boundary[f] = 1;
   sig.charts.resize(charts.size());
   detail::parallel_blocks(charts.size(), 1, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t c = begin; c < end; ++c)
+    for (std::size_t c = begin; c < end; ++c) {
       sig.charts[c] = chart_signature(charts[c], graph, f_min, f_range, params, sig.area);
+      for (std::uint32_t f : charts[c].face_origin)
+        if (face_on_boundary[f]) sig.charts[c].on_boundary = true;
+    }
   });
   sig.d2 = d2_distribution(mesh, params.d2_points, params.d2_bins, params.d2_seed);
 

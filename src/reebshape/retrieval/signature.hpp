@@ -42,6 +42,9 @@ struct ChartSignature {
   std::uint32_t lower_node = 0;  ///< the arc's end nodes in the simplified graph
   std::uint32_t upper_node = 0;
   ChartKind kind = ChartKind::other;
+  /// Some of its faces lie on a boundary edge of the input: a hole, or where a part was cut off.
+  /// A partial query leaves such charts out of its matching (they are pieces of a cut).
+  bool on_boundary = false;
   double area_ratio = 0;  ///< chart area / shape area (the HBA attribute)
   double f_lower = 0;     ///< f of the end nodes, normalized by the shape's f range to [0, 1]
   double f_upper = 0;
