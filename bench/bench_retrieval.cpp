@@ -5,6 +5,7 @@
 //
 //   bench_retrieval SHAPES_DIR DB [--count N] [--queries Q] [--prefilter K ...]
 //   bench_retrieval SHAPES_DIR --unfoldings   (the three unfoldings compared on the 200; no library)
+//   bench_retrieval SHAPES_DIR --partial      (parts of 40 shapes, cut by a plane, as partial queries)
 // SHAPES_DIR is shapes-dev's shapes/ folder (meshes/<id>.off, classes.csv). The library is built
 // once (resumable: variants already in DB are kept) in batches of 100, one transaction each.
 // Output: a Markdown table on stdout (docs/benchmarks.md, "Retrieval at scale").
@@ -28,6 +29,8 @@
 #include "reebshape/index/shape_library.hpp"
 #include "reebshape/io/distance_matrix.hpp"
 #include "reebshape/io/read_mesh.hpp"
+#include "reebshape/mesh/analysis.hpp"
+#include "reebshape/mesh/submesh.hpp"
 #include "reebshape/retrieval/ranking.hpp"
 
 namespace fs = std::filesystem;
@@ -83,15 +86,66 @@ int compare_unfoldings(const fs::path& shapes) {
   return 0;
 }
 
+/// Every fifth development shape cut by a plane across its longest side (the part below 70 % or
+/// 50 % of its extent kept: a mesh with a boundary where it was cut), queried with --partial
+/// against the 200: where its source shape ranks, and whether the top result is of its class.
+int partial_queries(const fs::path& shapes) {
+  const std::vector<ModelClass> classes = read_model_classes(shapes / "classes.csv");
+  std::vector<Mesh> meshes(classes.size());
+  std::vector<ShapeEntry> entries(classes.size());
+  tbb::parallel_for(std::size_t{0}, classes.size(), [&](std::size_t i) {
+    meshes[i] = read_mesh(shapes / "meshes" / (classes[i].id + ".off")).mesh;
+    entries[i] = {classes[i].id, classes[i].cls, compute_shape_signature(meshes[i])};
+  });
+  std::printf("| part kept | matching | source ranked first | source in the top 10 | median rank of the source | top result of the class |\n"
+              "|---|---|---|---|---|---|\n");
+  for (const double keep : {0.7, 0.5}) {
+    std::vector<std::size_t> queries;
+    for (std::size_t i = 0; i < classes.size(); i += 5) queries.push_back(i);
+    std::vector<ShapeSignature> parts(queries.size());
+    tbb::parallel_for(std::size_t{0}, queries.size(), [&](std::size_t k) {
+      const Mesh& m = meshes[queries[k]];
+      const Bounds b = referenced_bounds(m);
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (b.max[a] - b.min[a] > b.max[axis] - b.min[axis]) axis = a;
+      const double cut = b.min[axis] + keep * (b.max[axis] - b.min[axis]);
+      std::vector<std::uint32_t> faces;
+      for (std::uint32_t f = 0; f < m.face_count(); ++f) {
+        const Triangle& t = m.triangles[f];
+        if (m.positions[t[0]][axis] + m.positions[t[1]][axis] + m.positions[t[2]][axis] < 3 * cut) faces.push_back(f);
+      }
+      parts[k] = compute_shape_signature(extract_submesh(m, faces));
+    });
+    for (const MatchMethod method : {MatchMethod::reeb_pattern, MatchMethod::hungarian}) {
+      std::vector<double> ranks;
+      std::size_t first = 0, top10 = 0, same_class = 0;
+      for (std::size_t k = 0; k < queries.size(); ++k) {
+        const Ranking r = rank_shapes(parts[k], entries, {.top = 0, .match = {.method = method, .partial = true}});
+        for (std::size_t j = 0; j < r.results.size(); ++j)
+          if (r.results[j].entry == queries[k]) ranks.push_back(static_cast<double>(j + 1));
+        first += ranks.back() == 1;
+        top10 += ranks.back() <= 10;
+        same_class += entries[r.results[0].entry].cls == entries[queries[k]].cls;
+      }
+      std::printf("| %.0f %% | %s | %zu / %zu | %zu / %zu | %.0f | %zu / %zu |\n", 100 * keep,
+                  std::string(match_method_name(method)).c_str(), first, queries.size(), top10, queries.size(),
+                  median(ranks), same_class, queries.size());
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: bench_retrieval SHAPES_DIR DB [--count N] [--queries Q] [--prefilter K ...]\n"
-                         "       bench_retrieval SHAPES_DIR --unfoldings\n");
+                         "       bench_retrieval SHAPES_DIR --unfoldings | --partial\n");
     return 2;
   }
   if (std::string(argv[2]) == "--unfoldings") return compare_unfoldings(argv[1]);
+  if (std::string(argv[2]) == "--partial") return partial_queries(argv[1]);
   const fs::path shapes = argv[1], db = argv[2];
   std::size_t count = 10000, queries = 40;
   std::vector<std::size_t> prefilters;

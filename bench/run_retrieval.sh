@@ -12,7 +12,7 @@
 #   index: `reebshape index add OUT/dev.db <200 meshes> --classes classes.csv -j 2` (timed: shapes/s)
 #   eval:  per method, `reebshape index matrix` then `reebshape eval-retrieval` (OUT/<method>.json,
 #          .txt, pr_<method>.png); also the parts alone (--global-weight 0) and the three unfoldings
-#          (bench_retrieval --unfoldings: OUT/unfoldings.md)
+#          (bench_retrieval --unfoldings: OUT/unfoldings.md) and partial queries (--partial: OUT/partial.md)
 #   scale: bench_retrieval with COUNT variants (default 10000; resumable: OUT/library_<COUNT>.db)
 #
 # Usage: bench/run_retrieval.sh BUILD_DIR OUT_DIR   (environment: COUNT, NO_BUILD=1, STEPS)
@@ -78,6 +78,7 @@ run_eval() {
     evaluate "$method-parts" --method "$method" --global-weight 0
   done
   "$BUILD/bench/bench_retrieval" "$SHAPES" --unfoldings | tee "$OUT/unfoldings.md"
+  "$BUILD/bench/bench_retrieval" "$SHAPES" --partial | tee "$OUT/partial.md"
 }
 
 run_scale() {
