@@ -9,7 +9,7 @@ endforeach()
 # Small degenerate meshes through the whole pipeline (field -> Reeb graph -> skeleton -> segmentation).
 add_executable(fuzz_pipeline fuzz_pipeline.cpp)
 target_compile_options(fuzz_pipeline PRIVATE ${REEBSHAPE_WARNINGS})
-target_link_libraries(fuzz_pipeline PRIVATE reebshape::pipeline)
+target_link_libraries(fuzz_pipeline PRIVATE reebshape::pipeline reebshape::retrieval)
 target_link_options(fuzz_pipeline PRIVATE -fsanitize=fuzzer)
 # The shape library's blob decoders (seeds: blobs of real signatures, from `sqlite3 lib.db
 # "SELECT writefile(id || '.blob', blob) FROM signatures"`, and a few broken ones).

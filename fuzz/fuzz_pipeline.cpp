@@ -1,5 +1,6 @@
 // libFuzzer target: small random and degenerate meshes through the whole pipeline (topology →
-// field → Reeb graph → simplification → skeleton → segmentation). Success or a reebshape::Error
+// field → Reeb graph → simplification → skeleton → segmentation), then the retrieval signature on
+// the same graph (charts unfolded, distances to itself). Success or a reebshape::Error
 // (InputError included) with a one-line message are the only acceptable outcomes; any other
 // exception, a crash, a sanitizer report or a timeout is a finding.
 //
@@ -31,6 +32,7 @@
 #include "fuzz_common.hpp"
 #include "reebshape/mesh/generators.hpp"
 #include "reebshape/pipeline/pipeline.hpp"
+#include "reebshape/retrieval/matching.hpp"
 
 namespace {
 
@@ -232,6 +234,28 @@ void check_result(const Mesh& mesh, const PipelineResult& r, const PipelineParam
   }
 }
 
+/// The retrieval signature on the same field and graph: every chart unfolded or reported (never a
+/// crash or a non-finite number), and each matching gives a shape distance 0 to itself.
+void check_signature(const Mesh& mesh, const PipelineParams& params) {
+  SignatureParams sp;
+  sp.pipeline = params;
+  sp.d2_points = 64;  // all pairs: keep it small
+  const ShapeSignature s = compute_shape_signature(mesh, sp);
+  for (const ChartSignature& c : s.charts) {
+    if (!std::isfinite(c.area_ratio) || !std::isfinite(c.f_lower) || !std::isfinite(c.f_upper))
+      fuzz::bug("non-finite chart attribute");
+    if (c.distortion.size() != sp.distortion_bins) fuzz::bug("distortion bins");
+    for (const float d : c.distortion)
+      if (!std::isfinite(d)) fuzz::bug("non-finite chart distortion");
+  }
+  for (const float d : s.d2)
+    if (!std::isfinite(d)) fuzz::bug("non-finite D2");
+  for (const MatchMethod m : {MatchMethod::reeb_pattern, MatchMethod::hungarian, MatchMethod::hba, MatchMethod::d2}) {
+    const double d = shape_distance(s, s, {.method = m});
+    if (!(std::abs(d) <= 1e-9)) fuzz::bug("a signature is not at distance 0 from itself");
+  }
+}
+
 void check_error(const Error& e) {
   const std::string m = e.what();
   if (m.empty()) fuzz::bug("empty error message");
@@ -329,6 +353,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const PipelineResult r = run_pipeline(mesh, params, Stage::segmentation);
     check_result(mesh, r, params, finite_geometry);
+    check_signature(mesh, params);
     if (verbose)
       std::fprintf(stderr, "%zu vertices, %zu faces, field %s: %zu arcs, %zu constrictions, %zu segments\n",
                    mesh.vertex_count(), mesh.face_count(),

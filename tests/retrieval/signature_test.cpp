@@ -126,8 +126,11 @@ TEST(Matching, APartFindsTheShapeItComesFrom) {
   for (MatchMethod m : {MatchMethod::reeb_pattern, MatchMethod::hungarian}) {
     std::vector<double> d;
     for (const ShapeSignature& s : signatures()) d.push_back(shape_distance(part, s, {.method = m, .partial = true}));
-    for (std::size_t s = 0; s < d.size(); ++s)
-      if (s != 2) EXPECT_LT(d[2], d[s]) << match_method_name(m) << ": octopus " << d[2] << ", " << shapes()[s].name;
+    for (std::size_t s = 0; s < d.size(); ++s) {
+      if (s != 2) {
+        EXPECT_LT(d[2], d[s]) << match_method_name(m) << ": octopus " << d[2] << ", " << shapes()[s].name;
+      }
+    }
   }
 }
 
@@ -140,10 +143,12 @@ TEST(Matching, VariantsAreNearestToTheirOriginal) {
     const ShapeSignature sig = compute_shape_signature(variant);
     for (MatchMethod m : {MatchMethod::reeb_pattern, MatchMethod::hungarian}) {
       const double own = shape_distance(sig, signatures()[s], {.method = m});
-      for (std::size_t o = 0; o < shapes().size(); ++o)
-        if (o != s)
+      for (std::size_t o = 0; o < shapes().size(); ++o) {
+        if (o != s) {
           EXPECT_LT(own, shape_distance(sig, signatures()[o], {.method = m}))
               << shapes()[s].name << " vs " << shapes()[o].name << " (" << match_method_name(m) << ")";
+        }
+      }
     }
   }
 }

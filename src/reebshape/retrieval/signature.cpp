@@ -17,6 +17,37 @@ double face_area(const Mesh& mesh, const Triangle& t) {
   return 0.5 * norm(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
 }
 
+/// v in [0, 1] over [lo, hi] (finite, lo < hi); +infinity (a component without a source) and
+/// anything else not finite is 1, the far end. Halves first, so that a range of given values
+/// wider than the largest double (-1e308 to 1e308) does not overflow.
+double normalized_f(double v, double lo, double hi) {
+  if (!std::isfinite(v)) return 1.0;
+  const double t = (0.5 * v - 0.5 * lo) / (0.5 * hi - 0.5 * lo);
+  return std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 1.0;
+}
+
+/// The mesh centred on its bounding box and scaled into [-1, 1]: the signature is invariant to
+/// translation and scale, and this way no area or squared length of huge (1e300) or tiny (1e-300)
+/// coordinates overflows or underflows.
+Mesh unit_mesh(const Mesh& mesh) {
+  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity()};
+  Vec3 hi = -lo;
+  for (const Triangle& t : mesh.triangles)
+    for (std::uint32_t v : t)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], mesh.positions[v][k]), hi[k] = std::max(hi[k], mesh.positions[v][k]);
+  Mesh out = mesh;
+  if (!(lo.x <= hi.x)) return out;  // no face
+  const Vec3 centre = 0.5 * lo + 0.5 * hi;  // halves first: no overflow
+  double half = 0;
+  for (int k = 0; k < 3; ++k) half = std::max(half, 0.5 * hi[k] - 0.5 * lo[k]);
+  if (!(half > 0) || !std::isfinite(half)) return out;
+  const double scale = 1.0 / half;
+  if (!std::isfinite(scale)) return out;
+  for (Vec3& p : out.positions) p = (p - centre) * scale;
+  return out;
+}
+
 /// Empty bins (NaN) take the linear interpolation of their nearest filled neighbours (the end
 /// bins copy the nearest one); all empty gives zeros.
 void fill_empty_bins(std::vector<double>& bins) {
@@ -43,15 +74,15 @@ void fill_empty_bins(std::vector<double>& bins) {
 
 /// The chart's signature along t ∈ [0, 1], t = 0 at the chart's extremum for a disk (so a tip
 /// and a cap compare from their apex), at its lower end otherwise.
-ChartSignature chart_signature(const ReebChart& chart, const ReebGraph& graph, double f_min, double f_range,
+ChartSignature chart_signature(const ReebChart& chart, const ReebGraph& graph, double f_min, double f_max,
                                const SignatureParams& params, double shape_area) {
   ChartSignature sig;
   sig.arc = chart.arc;
   const ReebArc& arc = graph.arcs[chart.arc];
   sig.lower_node = arc.lower;
   sig.upper_node = arc.upper;
-  sig.f_lower = (graph.nodes[arc.lower].value - f_min) / f_range;
-  sig.f_upper = (graph.nodes[arc.upper].value - f_min) / f_range;
+  sig.f_lower = normalized_f(graph.nodes[arc.lower].value, f_min, f_max);
+  sig.f_upper = normalized_f(graph.nodes[arc.upper].value, f_min, f_max);
 
   const Mesh& m = chart.mesh;
   const ChartUnfolding unfolding = unfold_chart(m, chart.values, params.unfold);
@@ -76,11 +107,11 @@ ChartSignature chart_signature(const ReebChart& chart, const ReebGraph& graph, d
   const std::size_t bins = std::max<std::uint32_t>(params.distortion_bins, 1);
   std::vector<double> a3(bins, 0.0), a2(bins, 0.0);
   double s3 = 0, s2 = 0;
-  const double span = hi > lo ? hi - lo : 1.0;
+  if (!(hi > lo)) lo = 0, hi = 1;
   for (const Triangle& t : m.triangles) {
     if (!is_proper(t)) continue;
-    const double fc = (chart.values[t[0]] + chart.values[t[1]] + chart.values[t[2]]) / 3.0;
-    double s = std::isfinite(fc) ? (fc - lo) / span : 0.0;
+    const double fc = chart.values[t[0]] / 3 + chart.values[t[1]] / 3 + chart.values[t[2]] / 3;  // no overflow
+    double s = normalized_f(fc, lo, hi);
     if (reversed) s = 1.0 - s;
     const auto k = std::min(bins - 1, static_cast<std::size_t>(std::clamp(s, 0.0, 1.0) * static_cast<double>(bins)));
     const double area3 = face_area(m, t);
@@ -134,7 +165,8 @@ std::string_view chart_kind_name(ChartKind kind) {
   return "?";
 }
 
-std::vector<float> d2_distribution(const Mesh& mesh, std::uint32_t points, std::uint32_t bins, std::uint64_t seed) {
+std::vector<float> d2_distribution(const Mesh& input, std::uint32_t points, std::uint32_t bins, std::uint64_t seed) {
+  const Mesh mesh = unit_mesh(input);  // D2 is scale invariant; no distance overflows
   std::vector<float> histogram(std::max<std::uint32_t>(bins, 1), 0.0f);
   std::vector<double> cumulative;
   std::vector<std::uint32_t> faces;
@@ -167,7 +199,7 @@ std::vector<float> d2_distribution(const Mesh& mesh, std::uint32_t points, std::
       sum += d.back();
     }
   const double mean = sum / static_cast<double>(d.size());
-  if (!(mean > 0)) {
+  if (!(mean > 0) || !std::isfinite(mean)) {
     histogram[0] = 1.0f;
     return histogram;
   }
@@ -180,7 +212,8 @@ std::vector<float> d2_distribution(const Mesh& mesh, std::uint32_t points, std::
   return histogram;
 }
 
-ShapeCharts compute_shape_charts(const Mesh& mesh, const SignatureParams& params) {
+ShapeCharts compute_shape_charts(const Mesh& input, const SignatureParams& params) {
+  const Mesh mesh = unit_mesh(input);
   const PipelineResult run = run_pipeline(mesh, params.pipeline, Stage::graph);
   const ReebGraph& graph = run.final_graph();
   const ReebSimplification* simplification = run.simplification();
@@ -192,7 +225,6 @@ ShapeCharts compute_shape_charts(const Mesh& mesh, const SignatureParams& params
   for (const ReebNode& n : graph.nodes)
     if (std::isfinite(n.value)) f_min = std::min(f_min, n.value), f_max = std::max(f_max, n.value);
   if (!(f_max > f_min)) f_min = 0, f_max = 1;
-  const double f_range = f_max - f_min;
 
   ShapeCharts out;
   ShapeSignature& sig = out.signature;
@@ -201,7 +233,7 @@ ShapeCharts compute_shape_charts(const Mesh& mesh, const SignatureParams& params
   sig.faces = static_cast<std::uint32_t>(mesh.face_count());
   sig.node_count = static_cast<std::uint32_t>(graph.nodes.size());
   sig.node_f.reserve(graph.nodes.size());
-  for (const ReebNode& n : graph.nodes) sig.node_f.push_back(std::isfinite(n.value) ? (n.value - f_min) / f_range : 1.0);
+  for (const ReebNode& n : graph.nodes) sig.node_f.push_back(normalized_f(n.value, f_min, f_max));
   const std::int64_t loops = graph.loop_count();
   sig.genus_loops = static_cast<std::uint32_t>(std::max<std::int64_t>(loops, 0));
 
@@ -211,7 +243,7 @@ ShapeCharts compute_shape_charts(const Mesh& mesh, const SignatureParams& params
   sig.charts.resize(charts.size());
   detail::parallel_blocks(charts.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
-      sig.charts[c] = chart_signature(charts[c], graph, f_min, f_range, params, sig.area);
+      sig.charts[c] = chart_signature(charts[c], graph, f_min, f_max, params, sig.area);
       for (std::uint32_t f : charts[c].face_origin)
         if (face_on_boundary[f]) sig.charts[c].on_boundary = true;
     }

@@ -10,7 +10,8 @@
 /// the Reeb pattern matching of matching.hpp) and a D2 shape distribution (Osada et al. 2002) as a
 /// global descriptor and prefilter.
 ///
-/// Inputs: a triangle mesh (any: boundaries, non-manifold, several components) and SignatureParams.
+/// Inputs: a triangle mesh (any: boundaries, non-manifold, several components, any coordinate scale)
+/// and SignatureParams. The signature is computed on the mesh centred and scaled into [-1, 1]³.
 /// Outputs: ShapeSignature (plain values, serializable).
 /// Throws: InputError on a mesh with no usable face; Error on an internal failure.
 /// Cost: the pipeline's field and graph, plus one sparse solve per chart (O(chart size) each).
@@ -64,7 +65,9 @@ struct ShapeSignature {
   /// D2 shape distribution: histogram of distances between random surface points divided by
   /// their mean, `d2_bins` bins over [0, kD2Range], summing to 1.
   std::vector<float> d2;
-  double area = 0;             ///< surface area of the input
+  /// Surface area of the input over the square of half its bounding box's largest side (the
+  /// signature is computed on the mesh scaled into [-1, 1]³, so that no coordinate overflows).
+  double area = 0;
   std::uint32_t faces = 0;     ///< input faces
   std::uint32_t genus_loops = 0;  ///< independent loops of the simplified graph
 };
