@@ -32,6 +32,7 @@ def cli(*args):
     r = subprocess.run([CLI, "-q", *map(str, args)], capture_output=True, text=True)
     if r.returncode != 0:
         raise AssertionError(f"reebshape {' '.join(map(str, args))}: exit {r.returncode}: {r.stderr}")
+    return r.stdout
 
 
 def load(name):
@@ -78,7 +79,17 @@ class Outputs(unittest.TestCase):
         cli("eval-retrieval", "--distances", w / "distances.csv", "--classes", w / "classes.csv", "-o", w / "eval-retrieval.json")
         cli("eval-retrieval", "--distances", w / "distances.csv", "--classes", w / "classes.csv", "--queries", "1,3",
             "-o", w / "eval-retrieval-subset.json")
-        cls.schemas = {n: validator(n) for n in ("reebgraph-1", "skeleton-1", "segmentation-1", "eval-retrieval-1")}
+        # A small shape library: a query by id (partial, with pairs) and one by a mesh file.
+        library = w / "library.db"
+        for f in (library, w / "library.db-wal", w / "library.db-shm"):
+            f.unlink(missing_ok=True)
+        cli("index", "add", library, HUMAN, SOURCE / "data" / "hand" / "hand_lowres.obj", w / "necked.off",
+            SOURCE / "data" / "cube" / "cube.obj", "--class", "test")
+        (w / "index-query-id.json").write_text(cli("index", "query", library, "human_man", "--json", "--partial"))
+        (w / "index-query-mesh.json").write_text(cli("index", "query", library, w / "cylinder.off", "--json",
+                                                     "--method", "hungarian", "--top", "0"))
+        cls.schemas = {n: validator(n) for n in ("reebgraph-1", "skeleton-1", "segmentation-1", "eval-retrieval-1",
+                                                 "index-query-1")}
 
     def check(self, schema, name):
         doc = load(name)
@@ -125,6 +136,24 @@ class Outputs(unittest.TestCase):
                        lambda d: d.update(format="reebshape.eval-retrieval/2"),
                        lambda d: d["classes"][0].update(colour=1)):
             bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(v.is_valid(bad))
+
+    def test_index_query(self):
+        for name in ("index-query-id.json", "index-query-mesh.json"):
+            with self.subTest(name):
+                self.check("index-query-1", name)
+        by_id = load("index-query-id.json")
+        self.assertTrue(by_id["query"]["in_library"])
+        self.assertEqual(len(by_id["results"]), 3)  # the library less the query
+        self.assertTrue(all(r["pairs"] for r in by_id["results"]))
+        self.assertEqual(len(load("index-query-mesh.json")["results"]), 4)
+        v = self.schemas["index-query-1"]
+        for mutate in (lambda d: d["results"][0].update(distance=-1),
+                       lambda d: d["results"][0]["pairs"][0].pop("target_chart"),
+                       lambda d: d.update(method="mcs"),
+                       lambda d: d["query"].update(extra=1)):
+            bad = copy.deepcopy(by_id)
             mutate(bad)
             self.assertFalse(v.is_valid(bad))
 
