@@ -12,7 +12,6 @@ import json
 import os
 import pathlib
 import shutil
-import subprocess
 import threading
 import time
 
@@ -20,9 +19,8 @@ import numpy as np
 import pytest
 
 import reebshape as rs
+from cli_helpers import SOURCE, cli, cli_error
 
-SOURCE = pathlib.Path(os.environ.get("REEBSHAPE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
-CLI = os.environ.get("REEBSHAPE_CLI", str(SOURCE / "build" / "reebshape"))
 HUMAN = str(SOURCE / "data" / "human" / "human_man.obj")
 
 
@@ -34,18 +32,6 @@ def tmp():
     return root
 
 
-def cli(*args, expect=0):
-    r = subprocess.run([CLI, "-q", *map(str, args)], capture_output=True, text=True)
-    assert r.returncode == expect, r.stderr
-    return r
-
-
-def cli_error(*args):
-    """The CLI's one-line message for bad input (exit 2), without the "reebshape: " prefix."""
-    r = cli(*args, expect=2)
-    line = r.stderr.strip()
-    assert "\n" not in line and line.startswith("reebshape: ")
-    return line[len("reebshape: "):]
 
 
 def load(path):

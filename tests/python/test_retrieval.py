@@ -13,7 +13,6 @@ import os
 import pathlib
 import pickle
 import shutil
-import subprocess
 import threading
 import time
 
@@ -21,9 +20,8 @@ import numpy as np
 import pytest
 
 import reebshape as rs
+from cli_helpers import SOURCE, cli, cli_error
 
-SOURCE = pathlib.Path(os.environ.get("REEBSHAPE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
-CLI = os.environ.get("REEBSHAPE_CLI", str(SOURCE / "build" / "reebshape"))
 DATA = SOURCE / "data"
 # Small bundled meshes (0.03-0.15 s a signature): disks only, a handle, fingers, a non-manifold teapot.
 MESHES = {
@@ -45,17 +43,6 @@ def tmp():
     return root
 
 
-def cli(*args, expect=0):
-    r = subprocess.run([CLI, "-q", *map(str, args)], capture_output=True, text=True)
-    assert r.returncode == expect, r.stderr
-    return r
-
-
-def cli_error(*args):
-    """The CLI's one-line message for bad input (exit 2), without the "reebshape: " prefix."""
-    line = cli(*args, expect=2).stderr.strip()
-    assert "\n" not in line and line.startswith("reebshape: ")
-    return line[len("reebshape: "):]
 
 
 @pytest.fixture(scope="session")
