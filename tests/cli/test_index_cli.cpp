@@ -134,6 +134,37 @@ TEST(IndexCli, AddQueryMatrixListRemoveInfo) {
   EXPECT_GT(info["bytes_per_shape"].get<double>(), 0.0);
 }
 
+TEST(IndexCli, QueryPictureHasTheQueryAndItsFirstResults) {
+  const fs::path dir = scratch_dir("index-cli-png");
+  const fs::path db = dir / "lib.db";
+  const std::vector<fs::path> meshes = write_meshes(dir, 4);
+  ASSERT_EQ(run_cli("index add " + quote(db.string()) + joined(meshes)).exit_code, 0);
+  const fs::path png = dir / "query.png";
+  auto r = run_cli("index query " + quote(db.string()) + " m0 --top 3 --png-results 2 --size 120x100 --png " +
+                   quote(png.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string p = read_text(png);
+  ASSERT_GT(p.size(), 24u);
+  EXPECT_EQ(p.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  // IHDR: width and height, big-endian, at bytes 16 and 20. Three tiles (the query and two
+  // results) of 120 pixels; 100 pixels plus the caption strip.
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<std::uint32_t>(static_cast<unsigned char>(p[at])) << 24) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(p[at + 1])) << 16) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(p[at + 2])) << 8) |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(p[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 360u);
+  EXPECT_GT(be32(20), 100u);
+  // A shape whose mesh is gone cannot be drawn: one line, exit 2, no picture.
+  fs::remove(meshes[1]);
+  fs::remove(png);
+  r = run_cli("index query " + quote(db.string()) + " m1 --png " + quote(png.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(count_lines(r.err), 1u) << r.err;
+  EXPECT_FALSE(fs::exists(png));
+}
+
 TEST(IndexCli, BadMeshIsOneLineAndTheRestIsIndexed) {
   const fs::path dir = scratch_dir("index-cli-bad");
   const fs::path db = dir / "lib.db";
