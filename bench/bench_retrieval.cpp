@@ -156,6 +156,7 @@ int main(int argc, char** argv) {
     else if (arg == "--prefilter" && a + 1 < argc) prefilters.push_back(std::stoul(argv[++a]));
   }
   if (prefilters.empty()) prefilters = {0, 1000, 300};
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each table row as it is measured (runs are long)
   try {
     const std::vector<ModelClass> classes = read_model_classes(shapes / "classes.csv");
     std::vector<Mesh> meshes(classes.size());
