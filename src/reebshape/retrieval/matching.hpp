@@ -35,7 +35,9 @@ std::optional<MatchMethod> parse_match_method(std::string_view name);
 struct MatchParams {
   MatchMethod method = MatchMethod::reeb_pattern;
   /// Partial similarity: the query may be a part of the target, so target charts left unmatched
-  /// cost nothing and the distance is normalized by the query's area only.
+  /// cost nothing and the distance is normalized by the query's area only. The query's charts on
+  /// its boundary (ChartSignature::on_boundary: where it was cut off) weigh nothing, and only the
+  /// unfolding signatures compare (attribute_weight and global_weight are not used).
   bool partial = false;
   /// Chart signature distances (mean |Δ log2 λ| over the bins) are bounded as 1 − exp(−d / scale),
   /// so that one very different chart cannot outweigh the rest of the shape. This and the two
