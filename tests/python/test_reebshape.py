@@ -12,14 +12,12 @@ import json
 import os
 import pathlib
 import shutil
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import reebshape as rs
-from cli_helpers import SOURCE, cli, cli_error
+from cli_helpers import SOURCE, assert_releases_gil, cli, cli_error
 
 HUMAN = str(SOURCE / "data" / "human" / "human_man.obj")
 
@@ -513,20 +511,4 @@ def test_render(human, features, human_segmentation, tmp):
 # --- the GIL ---------------------------------------------------------------------------------
 
 def test_gil_is_released_during_the_pipeline(human):
-    done = threading.Event()
-    ticks = 0
-
-    def work():
-        rs.compute_field(human, "features")
-        done.set()
-
-    t = threading.Thread(target=work)
-    start = time.perf_counter()
-    t.start()
-    while not done.is_set():
-        ticks += 1
-        time.sleep(0.001)
-    t.join()
-    elapsed = time.perf_counter() - start
-    # With the GIL held for the whole call this thread could not run at all meanwhile.
-    assert elapsed < 0.05 or ticks >= 10, (ticks, elapsed)
+    assert_releases_gil(lambda: rs.compute_field(human, "features"))

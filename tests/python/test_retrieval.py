@@ -13,14 +13,12 @@ import os
 import pathlib
 import pickle
 import shutil
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import reebshape as rs
-from cli_helpers import SOURCE, cli, cli_error
+from cli_helpers import SOURCE, assert_releases_gil, cli, cli_error
 
 DATA = SOURCE / "data"
 # Small bundled meshes (0.03-0.15 s a signature): disks only, a handle, fingers, a non-manifold teapot.
@@ -312,19 +310,4 @@ def test_bad_inputs_raise_the_cli_messages(libraries, tmp):
 
 
 def test_gil_is_released_during_signatures():
-    done = threading.Event()
-    ticks = 0
-
-    def work():
-        rs.signature(MESHES["torus"])
-        done.set()
-
-    t = threading.Thread(target=work)
-    start = time.perf_counter()
-    t.start()
-    while not done.is_set():
-        ticks += 1
-        time.sleep(0.001)
-    t.join()
-    elapsed = time.perf_counter() - start
-    assert elapsed < 0.05 or ticks >= 10, (ticks, elapsed)
+    assert_releases_gil(lambda: rs.signature(MESHES["torus"]))
