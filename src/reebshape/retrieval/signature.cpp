@@ -7,15 +7,12 @@
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/common/parallel.hpp"
+#include "reebshape/mesh/analysis.hpp"
 #include "reebshape/reeb/level_cut.hpp"
 
 namespace reebshape {
 
 namespace {
-
-double face_area(const Mesh& mesh, const Triangle& t) {
-  return 0.5 * norm(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
-}
 
 /// v in [0, 1] over [lo, hi] (finite, lo < hi); +infinity (a component without a source) and
 /// anything else not finite is 1, the far end. Halves first, so that a range of given values
@@ -108,13 +105,14 @@ ChartSignature chart_signature(const ReebChart& chart, const ReebGraph& graph, d
   std::vector<double> a3(bins, 0.0), a2(bins, 0.0);
   double s3 = 0, s2 = 0;
   if (!(hi > lo)) lo = 0, hi = 1;
-  for (const Triangle& t : m.triangles) {
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    const Triangle& t = m.triangles[f];
     if (!is_proper(t)) continue;
     const double fc = chart.values[t[0]] / 3 + chart.values[t[1]] / 3 + chart.values[t[2]] / 3;  // no overflow
     double s = normalized_f(fc, lo, hi);
     if (reversed) s = 1.0 - s;
     const auto k = std::min(bins - 1, static_cast<std::size_t>(std::clamp(s, 0.0, 1.0) * static_cast<double>(bins)));
-    const double area3 = face_area(m, t);
+    const double area3 = triangle_area(m, f);
     a3[k] += area3;
     s3 += area3;
     if (unfolding.ok) {
@@ -172,7 +170,7 @@ std::vector<float> d2_distribution(const Mesh& input, std::uint32_t points, std:
   std::vector<std::uint32_t> faces;
   double total = 0;
   for (std::uint32_t f = 0; f < mesh.face_count(); ++f) {
-    const double a = face_area(mesh, mesh.triangles[f]);
+    const double a = triangle_area(mesh, f);
     if (!(a > 0) || !std::isfinite(a)) continue;
     total += a;
     cumulative.push_back(total);
@@ -228,8 +226,8 @@ ShapeCharts compute_shape_charts(const Mesh& input, const SignatureParams& param
 
   ShapeCharts out;
   ShapeSignature& sig = out.signature;
-  for (const Triangle& t : mesh.triangles)
-    if (is_proper(t)) sig.area += face_area(mesh, t);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    if (is_proper(mesh.triangles[f])) sig.area += triangle_area(mesh, f);
   sig.faces = static_cast<std::uint32_t>(mesh.face_count());
   sig.node_count = static_cast<std::uint32_t>(graph.nodes.size());
   sig.node_f.reserve(graph.nodes.size());

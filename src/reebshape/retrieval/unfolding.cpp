@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "reebshape/fields/laplacian.hpp"
+#include "reebshape/mesh/analysis.hpp"
 #include "reebshape/mesh/topology.hpp"
 
 namespace reebshape {
@@ -17,10 +17,6 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using Triplet = Eigen::Triplet<double>;
-
-double triangle_area_3d(const Mesh& mesh, const Triangle& t) {
-  return 0.5 * norm(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
-}
 
 double signed_area_2d(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c) {
   return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
@@ -314,7 +310,7 @@ std::vector<double> area_distortion(const Mesh& chart, std::span<const std::arra
   for (std::size_t t = 0; t < nf; ++t) {
     const Triangle& tri = chart.triangles[t];
     if (!is_proper(tri)) continue;
-    a3[t] = triangle_area_3d(chart, tri);
+    a3[t] = triangle_area(chart, t);
     a2[t] = std::abs(signed_area_2d(uv[tri[0]], uv[tri[1]], uv[tri[2]]));
     s3 += a3[t];
     s2 += a2[t];
