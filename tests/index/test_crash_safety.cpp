@@ -48,8 +48,7 @@ TEST(CrashChild, WriteBatchesUntilKilled) {
 TEST(CrashSafety, KilledWriterLeavesWholeBatches) {
   TempDir dir;
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> delay_ms(20, 150);
-  std::size_t total = 0;
+  std::uniform_int_distribution<int> delay_ms(0, 150);
   for (int round = 0; round < 6; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
     const fs::path db = dir / ("lib" + std::to_string(round) + ".db");
@@ -69,16 +68,24 @@ TEST(CrashSafety, KilledWriterLeavesWholeBatches) {
     ASSERT_EQ(posix_spawn(&child, self.c_str(), &actions, nullptr, argv, env.data()), 0);
     posix_spawn_file_actions_destroy(&actions);
 
-    // A reader beside the writer, until the kill.
-    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(delay_ms(rng));
+    // A reader beside the writer until the first batch is committed (the child's start-up takes
+    // seconds under the sanitizers, so a fixed delay would kill it before it wrote anything), then
+    // a random delay more, so that the kill lands at a random point of the writes.
     std::size_t reads = 0;
     OpenParams fast;
     fast.quick_check = false;
-    while (std::chrono::steady_clock::now() < until) {
+    const auto read_beside = [&] {
       const ShapeLibrary reader = open_library(db, OpenMode::read_only, fast);
       EXPECT_EQ(reader.size() % kBatch, 0u);
       ++reads;
+      return reader.size();
+    };
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (read_beside() == 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(delay_ms(rng));
+    while (std::chrono::steady_clock::now() < until) read_beside();
     ASSERT_EQ(kill(child, SIGKILL), 0);
     int status = 0;
     ASSERT_EQ(waitpid(child, &status, 0), child);
@@ -93,9 +100,8 @@ TEST(CrashSafety, KilledWriterLeavesWholeBatches) {
       ASSERT_EQ(encode_signature(entries[i].signature), encode_signature(*numbered(static_cast<int>(i)).signature));
     }
     std::printf("round %d: %zu shapes after the kill (%zu reads beside the writer)\n", round, entries.size(), reads);
-    total += entries.size();
+    EXPECT_GT(entries.size(), 0u) << "the first batch was seen committed before the kill";
   }
-  EXPECT_GT(total, 0u);
 }
 
 }  // namespace
