@@ -4,12 +4,28 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <tuple>
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/analysis.hpp"
 #include "reebshape/mesh/normals.hpp"
 
 namespace reebshape {
+
+std::string_view joint_kind_name(JointKind kind) {
+  switch (kind) {
+    case JointKind::node:
+      return "node";
+    case JointKind::root:
+      return "root";
+    case JointKind::constriction:
+      return "constriction";
+    case JointKind::junction:
+      return "junction";
+  }
+  return "node";
+}
 
 double measure_value(const ContourMeasures& m, MeasureKind kind) {
   switch (kind) {
@@ -163,22 +179,108 @@ EnhancedSkeleton compute_enhanced_skeleton(const Mesh& mesh, const Topology& top
       sk.constrictions.push_back(std::move(k));
     }
   }
-  // The deformation skeleton: joints = nodes, then constrictions; each arc cut at its
-  // constrictions into bones.
-  for (std::uint32_t n = 0; n < sk.nodes.size(); ++n)
-    sk.joints.push_back({sk.nodes[n].position, n, kInvalid});
+  // Junctions: on the branch arcs of each saddle (the side with two or more arcs).
+  if (params.junctions.enabled) {
+    std::vector<std::uint32_t> below(target.nodes.size(), 0), above(target.nodes.size(), 0);
+    for (const ReebArc& arc : target.arcs) {
+      ++above[arc.lower];
+      ++below[arc.upper];
+    }
+    for (std::uint32_t a = 0; a < target.arcs.size(); ++a) {
+      const ReebArc& arc = target.arcs[a];
+      const auto& s = samples[a];
+      for (const bool at_upper : {true, false}) {
+        const std::uint32_t node = at_upper ? arc.upper : arc.lower;
+        if ((at_upper ? below[node] : above[node]) < 2) continue;  // not a branch of this saddle
+        std::vector<double> f(s.size()), p(s.size());
+        std::vector<Vec3> c(s.size());
+        for (std::size_t i = 0; i < s.size(); ++i) f[i] = s[i].f, p[i] = s[i].perimeter, c[i] = s[i].centroid;
+        const ArcProfile profile{f, p, p, c, target.nodes[arc.lower].value, target.nodes[arc.upper].value};
+        const std::optional<ProfileJunction> j = find_junction(profile, at_upper, params.junctions);
+        if (!j) continue;
+        // A constriction close by is the articulation already.
+        const double radius = s[j->sample].perimeter / (2 * std::numbers::pi);
+        const bool near = std::any_of(sk.constrictions.begin(), sk.constrictions.end(), [&](const Constriction& k) {
+          return k.arc == a && norm(k.centroid - sk.arcs[a].polyline[j->sample + 1]) <
+                                   params.constrictions.suppression * std::min(radius, k.perimeter / (2 * std::numbers::pi));
+        });
+        if (near) continue;
+        Junction junction;
+        junction.arc = a;
+        junction.sample = j->sample;
+        junction.node = node;
+        junction.f = s[j->sample].f;
+        junction.perimeter = s[j->sample].perimeter;
+        junction.widening = j->widening;
+        junction.centroid = sk.arcs[a].polyline[j->sample + 1];
+        junction.contour = s[j->sample].polyline;
+        junction.closed = s[j->sample].closed;
+        sk.junctions.push_back(std::move(junction));
+      }
+    }
+  }
+  // The deformation skeleton: joints = nodes (the highest of each graph component is the root),
+  // then each arc's articulations in increasing f; each arc cut at them into bones.
+  {
+    std::vector<std::uint32_t> component(target.nodes.size());
+    for (std::uint32_t n = 0; n < component.size(); ++n) component[n] = n;
+    const auto find = [&](std::uint32_t n) {
+      while (component[n] != n) n = component[n] = component[component[n]];
+      return n;
+    };
+    for (const ReebArc& arc : target.arcs) component[find(arc.lower)] = find(arc.upper);
+    std::vector<std::uint32_t> root(target.nodes.size(), kInvalid);
+    for (std::uint32_t n = 0; n < target.nodes.size(); ++n) {
+      std::uint32_t& r = root[find(n)];
+      if (r == kInvalid || target.nodes[n].value > target.nodes[r].value) r = n;
+    }
+    for (std::uint32_t n = 0; n < sk.nodes.size(); ++n) {
+      Joint joint;
+      joint.position = sk.nodes[n].position;
+      joint.kind = root[find(n)] == n ? JointKind::root : JointKind::node;
+      joint.node = n;
+      joint.f = sk.nodes[n].value;
+      sk.joints.push_back(std::move(joint));
+    }
+  }
+  struct Cut {
+    std::uint32_t arc, sample;
+    JointKind kind;
+    std::uint32_t index;
+  };
+  std::vector<Cut> cuts;
+  for (std::uint32_t c = 0; c < sk.constrictions.size(); ++c)
+    cuts.push_back({sk.constrictions[c].arc, sk.constrictions[c].sample, JointKind::constriction, c});
+  for (std::uint32_t c = 0; c < sk.junctions.size(); ++c)
+    cuts.push_back({sk.junctions[c].arc, sk.junctions[c].sample, JointKind::junction, c});
+  std::sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) {
+    return std::tie(x.arc, x.sample, x.kind) < std::tie(y.arc, y.sample, y.kind);
+  });
   std::size_t next = 0;
   for (std::uint32_t a = 0; a < sk.arcs.size(); ++a) {
     const std::vector<Vec3>& line = sk.arcs[a].polyline;
     std::uint32_t from = sk.arcs[a].from;
     std::size_t start = 0;
-    for (; next < sk.constrictions.size() && sk.constrictions[next].arc == a; ++next) {
-      const auto joint = static_cast<std::uint32_t>(sk.joints.size());
-      sk.joints.push_back({sk.constrictions[next].centroid, kInvalid, static_cast<std::uint32_t>(next)});
-      const std::size_t cut = sk.constrictions[next].sample + 1;
-      sk.bones.push_back({from, joint, a, {line.begin() + start, line.begin() + cut + 1}});
-      from = joint;
-      start = cut;
+    for (; next < cuts.size() && cuts[next].arc == a; ++next) {
+      const Cut& cut = cuts[next];
+      const auto id = static_cast<std::uint32_t>(sk.joints.size());
+      Joint joint;
+      joint.kind = cut.kind;
+      joint.arc = a;
+      if (cut.kind == JointKind::constriction) {
+        const Constriction& k = sk.constrictions[cut.index];
+        joint.constriction = cut.index;
+        joint.position = k.centroid, joint.f = k.f, joint.contour = k.contour, joint.closed = k.closed;
+      } else {
+        const Junction& k = sk.junctions[cut.index];
+        joint.junction = cut.index;
+        joint.position = k.centroid, joint.f = k.f, joint.contour = k.contour, joint.closed = k.closed;
+      }
+      sk.joints.push_back(std::move(joint));
+      const std::size_t at = cut.sample + 1;
+      sk.bones.push_back({from, id, a, {line.begin() + start, line.begin() + at + 1}});
+      from = id;
+      start = at;
     }
     sk.bones.push_back({from, sk.arcs[a].to, a, {line.begin() + start, line.end()}});
   }

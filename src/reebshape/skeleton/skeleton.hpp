@@ -18,11 +18,13 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "reebshape/reeb/simplify.hpp"
 #include "reebshape/skeleton/constrictions.hpp"
 #include "reebshape/skeleton/contour_samples.hpp"
+#include "reebshape/skeleton/junctions.hpp"
 #include "reebshape/skeleton/measures.hpp"
 
 namespace reebshape {
@@ -34,6 +36,7 @@ struct SkeletonParams {
   /// look for plain minima of girth, with relative prominence).
   MeasureKind constriction_measure = MeasureKind::curvature;
   ConstrictionParams constrictions;
+  JunctionParams junctions;
   /// Umbrella smoothing passes (weight 1/2) of each arc's polyline, ends fixed.
   int embedding_smoothing = 2;
   /// On a closed, edge-manifold, orientable mesh, a node whose position falls outside the surface
@@ -67,11 +70,41 @@ struct Constriction {
   bool closed = false;
 };
 
-/// A joint of the deformation skeleton: a Reeb node or a constriction.
+/// Where a limb meets the body: on a branch arc of a saddle (one of the two arcs on the saddle's
+/// side with two; for the features field, the limb coming up from its tip), the first contour past
+/// the junction's widening, walking from the saddle into the limb. See JunctionParams.
+struct Junction {
+  std::uint32_t arc = 0, sample = 0;
+  std::uint32_t node = 0;  ///< the saddle
+  double f = 0;
+  double perimeter = 0;
+  double widening = 0;  ///< the contour radius at the saddle end over this contour's
+  Vec3 centroid{};
+  std::vector<Vec3> contour;
+  bool closed = false;
+};
+
+/// What a joint of the deformation skeleton stands at.
+enum class JointKind : std::uint8_t {
+  node,          ///< a Reeb node
+  root,          ///< the Reeb node of highest f of its graph component (the core, for features)
+  constriction,  ///< a constriction
+  junction,      ///< a limb junction
+};
+/// "node", "root", "constriction" or "junction".
+std::string_view joint_kind_name(JointKind kind);
+
+/// A joint of the deformation skeleton: a Reeb node, a constriction or a junction.
 struct Joint {
   Vec3 position{};
+  JointKind kind = JointKind::node;
   std::uint32_t node = kInvalid;          ///< the Reeb node, or kInvalid
   std::uint32_t constriction = kInvalid;  ///< the constriction, or kInvalid
+  std::uint32_t junction = kInvalid;      ///< the junction, or kInvalid
+  std::uint32_t arc = kInvalid;           ///< the arc a constriction or junction cuts, else kInvalid
+  double f = 0;                           ///< the node's value, or the contour's level
+  std::vector<Vec3> contour;              ///< constriction and junction: the contour on the surface
+  bool closed = false;                    ///< the contour is a cycle
 };
 
 /// A bone: the part of an arc between two consecutive joints along it.
@@ -89,7 +122,10 @@ struct EnhancedSkeleton {
   std::vector<SkeletonNode> nodes;  ///< the Reeb graph's (simplified if asked) nodes, same ids
   std::vector<SkeletonArc> arcs;    ///< the graph's arcs, same ids
   std::vector<Constriction> constrictions;
-  std::vector<Joint> joints;  ///< the nodes first (joint i = node i), then the constrictions
+  std::vector<Junction> junctions;
+  /// The nodes first (joint i = node i), then the articulations (constrictions and junctions)
+  /// arc by arc, in increasing f along each arc.
+  std::vector<Joint> joints;
   std::vector<Bone> bones;
   SkeletonSeconds seconds;
 };
