@@ -1,45 +1,51 @@
 /// \file
-/// Limb junctions: where a limb meets the body, the first contour past the widening that joins it
-/// to the saddle (the articulation at a shoulder, a hip, a leg base of a four-legged animal).
+/// Limb junctions: where a limb meets the body (a shoulder, a hip, a leg base of a four-legged
+/// animal, a finger base), the contour of the limb's arc next to the saddle where it joins.
 ///
 /// The enhanced skeleton of Tierny, Vandeborre and Daoudi (2008) cuts arcs only at constrictions;
-/// a limb that meets the body without narrowing (a teddy's arm, a dog's leg) has none there. Its
-/// articulation is where the flare of contours toward the saddle ends: walking from the saddle
-/// into the limb, the first contour where the contour radius r changes slowly along the arc's
-/// centroids (|dr/ds| at most `max_slope`) after a widening of at least `min_widening`.
+/// a limb that meets the body without narrowing (a teddy's arm, a dog's leg) has none there. Here a
+/// limb is a branch of a join saddle (one of the two or more arcs coming up into it: f rises from
+/// the extremities to the core for the features, geodesic and integral fields) that carries at most
+/// `max_share` of the branches' total girth next to the saddle (two legs meeting are both limbs,
+/// 1/2 each; a torso meeting an arm is not, the arm is). Its junction is the first contour at least
+/// `offset` contour radii from the saddle end along the arc's centroids: the contours nearer are
+/// the saddle's flare, wrapped around the junction. On the development landmarks the marked
+/// junctions (outer limb-body points) lie 0 to 1 contour radius from the saddle end (docs/landmarks.md).
 ///
-/// Inputs: one arc's profile (constrictions.hpp's ArcProfile), which end is the saddle, JunctionParams.
-/// Outputs: the junction's sample and its widening, if the arc has one.
-/// Throws: Error when the profile's arrays differ in size.
-/// Cost: O(n) in the number of samples.
+/// Inputs: per arc, its contour samples; the graph's arcs and node types; JunctionParams.
+/// Outputs: the junctions (arc, sample, saddle, girth share), by arc then sample.
+/// Throws: nothing.
+/// Cost: O(total samples).
 #pragma once
 
 #include <cstdint>
-#include <optional>
+#include <vector>
 
-#include "reebshape/skeleton/constrictions.hpp"
+#include "reebshape/reeb/reeb_graph.hpp"
+#include "reebshape/skeleton/contour_samples.hpp"
 
 namespace reebshape {
 
 struct JunctionParams {
   bool enabled = true;
-  /// The widening is over where |dr/ds| ≤ max_slope (r = P/2π, s the length along the smoothed
-  /// centroids): tan 30°, a surface within 30° of the limb's axis.
-  double max_slope = 0.577;
-  /// Only where the contour next to the saddle is this many times wider (in radius) than the
-  /// junction's contour: a limb that really flares into the body, not a trunk going on.
-  double min_widening = 1.3;
-  /// The junction lies in the half of the arc next to the saddle (a limb's base, not its tip).
-  double max_fraction = 0.5;
+  /// Also the branches above split saddles (for fields whose core is not their maximum, e.g. a
+  /// height function, where limbs may hang above a split).
+  bool splits = false;
+  /// A limb carries at most this share of its saddle's branches' girth (perimeter).
+  double max_share = 0.6;
+  /// The junction contour's distance from the saddle end, in contour radii (P/2π) along the arc.
+  double offset = 0.5;
 };
 
-struct ProfileJunction {
-  std::uint32_t sample = 0;  ///< index into the profile
-  double widening = 0;       ///< r at the saddle end over r at the junction
+struct ArcJunction {
+  std::uint32_t arc = 0, sample = 0;
+  std::uint32_t node = 0;  ///< the saddle
+  double share = 0;        ///< the limb's share of the branches' girth
 };
 
-/// The junction of an arc whose saddle is its upper end (`saddle_at_upper`) or its lower end.
-std::optional<ProfileJunction> find_junction(const ArcProfile& profile, bool saddle_at_upper,
-                                             const JunctionParams& params = {});
+/// The limb junctions of `graph` from the contour samples of its arcs (`samples[a]` in increasing f).
+std::vector<ArcJunction> find_junctions(const ReebGraph& graph,
+                                        const std::vector<std::vector<ContourSample>>& samples,
+                                        const JunctionParams& params = {});
 
 }  // namespace reebshape

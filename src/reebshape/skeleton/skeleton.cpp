@@ -179,45 +179,17 @@ EnhancedSkeleton compute_enhanced_skeleton(const Mesh& mesh, const Topology& top
       sk.constrictions.push_back(std::move(k));
     }
   }
-  // Junctions: on the branch arcs of each saddle (the side with two or more arcs).
-  if (params.junctions.enabled) {
-    std::vector<std::uint32_t> below(target.nodes.size(), 0), above(target.nodes.size(), 0);
-    for (const ReebArc& arc : target.arcs) {
-      ++above[arc.lower];
-      ++below[arc.upper];
-    }
-    for (std::uint32_t a = 0; a < target.arcs.size(); ++a) {
-      const ReebArc& arc = target.arcs[a];
-      const auto& s = samples[a];
-      for (const bool at_upper : {true, false}) {
-        const std::uint32_t node = at_upper ? arc.upper : arc.lower;
-        if ((at_upper ? below[node] : above[node]) < 2) continue;  // not a branch of this saddle
-        std::vector<double> f(s.size()), p(s.size());
-        std::vector<Vec3> c(s.size());
-        for (std::size_t i = 0; i < s.size(); ++i) f[i] = s[i].f, p[i] = s[i].perimeter, c[i] = s[i].centroid;
-        const ArcProfile profile{f, p, p, c, target.nodes[arc.lower].value, target.nodes[arc.upper].value};
-        const std::optional<ProfileJunction> j = find_junction(profile, at_upper, params.junctions);
-        if (!j) continue;
-        // A constriction close by is the articulation already.
-        const double radius = s[j->sample].perimeter / (2 * std::numbers::pi);
-        const bool near = std::any_of(sk.constrictions.begin(), sk.constrictions.end(), [&](const Constriction& k) {
-          return k.arc == a && norm(k.centroid - sk.arcs[a].polyline[j->sample + 1]) <
-                                   params.constrictions.suppression * std::min(radius, k.perimeter / (2 * std::numbers::pi));
-        });
-        if (near) continue;
-        Junction junction;
-        junction.arc = a;
-        junction.sample = j->sample;
-        junction.node = node;
-        junction.f = s[j->sample].f;
-        junction.perimeter = s[j->sample].perimeter;
-        junction.widening = j->widening;
-        junction.centroid = sk.arcs[a].polyline[j->sample + 1];
-        junction.contour = s[j->sample].polyline;
-        junction.closed = s[j->sample].closed;
-        sk.junctions.push_back(std::move(junction));
-      }
-    }
+  // Limb junctions; a constriction close by is the articulation already.
+  for (const ArcJunction& j : find_junctions(target, samples, params.junctions)) {
+    const ContourSample& c = samples[j.arc][j.sample];
+    const Vec3 centroid = sk.arcs[j.arc].polyline[j.sample + 1];
+    const double radius = c.perimeter / (2 * std::numbers::pi);
+    const bool near = std::any_of(sk.constrictions.begin(), sk.constrictions.end(), [&](const Constriction& k) {
+      return k.arc == j.arc && norm(k.centroid - centroid) < params.constrictions.suppression *
+                                                                  std::min(radius, k.perimeter / (2 * std::numbers::pi));
+    });
+    if (near) continue;
+    sk.junctions.push_back({j.arc, j.sample, j.node, c.f, c.perimeter, j.share, centroid, c.polyline, c.closed});
   }
   // The deformation skeleton: joints = nodes (the highest of each graph component is the root),
   // then each arc's articulations in increasing f; each arc cut at them into bones.

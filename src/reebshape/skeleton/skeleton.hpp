@@ -70,15 +70,13 @@ struct Constriction {
   bool closed = false;
 };
 
-/// Where a limb meets the body: on a branch arc of a saddle (one of the two arcs on the saddle's
-/// side with two; for the features field, the limb coming up from its tip), the first contour past
-/// the junction's widening, walking from the saddle into the limb. See JunctionParams.
+/// Where a limb meets the body: the limb's contour next to the saddle where it joins (junctions.hpp).
 struct Junction {
   std::uint32_t arc = 0, sample = 0;
   std::uint32_t node = 0;  ///< the saddle
   double f = 0;
   double perimeter = 0;
-  double widening = 0;  ///< the contour radius at the saddle end over this contour's
+  double share = 0;  ///< the limb's share of its saddle's branches' girth
   Vec3 centroid{};
   std::vector<Vec3> contour;
   bool closed = false;
