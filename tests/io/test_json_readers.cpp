@@ -187,6 +187,35 @@ TEST(JsonReaders, FieldWithoutFiniteValueHasNullRange) {
   EXPECT_EQ(json_text(to_json(back)), text);
 }
 
+/// The document's joints and junctions are the skeleton's, every field.
+void expect_same_joints(const SkeletonDocument& d, const EnhancedSkeleton& sk) {
+  ASSERT_EQ(d.junctions.size(), sk.junctions.size());
+  for (std::size_t c = 0; c < sk.junctions.size(); ++c) {
+    const Junction& k = sk.junctions[c];
+    EXPECT_EQ(d.junctions[c].arc, k.arc) << c;
+    EXPECT_EQ(d.junctions[c].node, k.node) << c;
+    EXPECT_EQ(d.junctions[c].f, k.f) << c;
+    EXPECT_EQ(d.junctions[c].perimeter, k.perimeter) << c;
+    EXPECT_EQ(d.junctions[c].share, k.share) << c;
+    EXPECT_EQ(d.junctions[c].centroid, k.centroid) << c;
+    EXPECT_EQ(d.junctions[c].closed, k.closed) << c;
+    EXPECT_EQ(d.junctions[c].contour, k.contour) << c;
+  }
+  ASSERT_EQ(d.joints.size(), sk.joints.size());
+  for (std::size_t j = 0; j < sk.joints.size(); ++j) {
+    const Joint& joint = sk.joints[j];
+    EXPECT_EQ(d.joints[j].kind, joint.kind) << j;
+    EXPECT_EQ(d.joints[j].position, joint.position) << j;
+    EXPECT_EQ(d.joints[j].f, joint.f) << j;
+    EXPECT_EQ(d.joints[j].node.value_or(kInvalid), joint.node) << j;
+    EXPECT_EQ(d.joints[j].constriction.value_or(kInvalid), joint.constriction) << j;
+    EXPECT_EQ(d.joints[j].junction.value_or(kInvalid), joint.junction) << j;
+    EXPECT_EQ(d.joints[j].arc.value_or(kInvalid), joint.arc) << j;
+    EXPECT_EQ(d.joints[j].contour, joint.contour) << j;
+    EXPECT_EQ(d.joints[j].closed, joint.closed) << j;
+  }
+}
+
 TEST(JsonReaders, SkeletonOfNeckedCapsule) {
   const Computed r =
       run(make_necked_capsule(0.5, 6, 2.4, 0.3, 0.4, 60, 20), FieldSpec{}, Stage::skeleton, 0.02);
@@ -224,20 +253,71 @@ TEST(JsonReaders, SkeletonOfNeckedCapsule) {
       EXPECT_EQ(d.arcs[a].samples[i].closed, sk.arcs[a].samples[i].closed);
     }
   }
-  ASSERT_EQ(d.joints.size(), sk.joints.size());
-  for (std::size_t j = 0; j < sk.joints.size(); ++j) {
-    EXPECT_EQ(d.joints[j].node.value_or(kInvalid), sk.joints[j].node);
-    EXPECT_EQ(d.joints[j].constriction.value_or(kInvalid), sk.joints[j].constriction);
-  }
+  expect_same_joints(d, sk);
   ASSERT_EQ(d.bones.size(), sk.bones.size());
-  // One bone more than constrictions on a capsule: the neck's joint splits the one arc's bone.
-  EXPECT_EQ(d.bones.size(), d.arcs.size() + d.constrictions.size());
+  // Each constriction or junction joint splits its arc's bone in two.
+  EXPECT_EQ(d.bones.size(), d.arcs.size() + d.constrictions.size() + d.junctions.size());
   EXPECT_EQ(d.parameters.constriction_measure, MeasureKind::curvature);
   EXPECT_EQ(d.parameters.constrictions.min_prominence, r.params.skeleton.constrictions.min_prominence);
   EXPECT_EQ(d.loops, 0);
   ASSERT_TRUE(d.inside);
   EXPECT_EQ(d.inside->inside, 39u);
   ASSERT_TRUE(d.simplification);
+}
+
+TEST(JsonReaders, SkeletonJunctionsAndJointKinds) {
+  // A genus-2 surface along a tilted height: each hole's two branches meet at a join saddle.
+  const Computed r = run(make_genus_surface(2, 12), height({0.3, 0.2, 1}), Stage::skeleton);
+  const EnhancedSkeleton& sk = *r.result.skeleton;
+  ASSERT_GE(sk.junctions.size(), 1u);
+  const std::string text = json_text(skeleton_document(r.mesh, source("g2.off"), r.params, r.result));
+  const SkeletonDocument d = parse_skeleton_document(text, "s.json");
+  EXPECT_EQ(json_text(to_json(d)), text);
+  expect_same_joints(d, sk);
+  std::size_t roots = 0;
+  for (const SkeletonDocument::Joint& j : d.joints) roots += j.kind == JointKind::root;
+  EXPECT_EQ(roots, 1u);                                   // one graph component
+  const SkeletonDocument::Joint& last = d.joints.back();  // an articulation: joints past the nodes
+  ASSERT_TRUE(last.arc);
+  EXPECT_FALSE(last.contour.empty());
+  EXPECT_TRUE(d.parameters.junctions.enabled);
+  EXPECT_EQ(d.parameters.junctions.max_share, r.params.skeleton.junctions.max_share);
+  EXPECT_EQ(d.parameters.junctions.offset, r.params.skeleton.junctions.offset);
+  EXPECT_EQ(d.parameters.junctions.splits, r.params.skeleton.junctions.splits);
+}
+
+/// `doc` as a skeleton/1 writer before limb junctions and joint kinds wrote it.
+json without_junction_keys(json doc) {
+  for (json& joint : doc["joints"])
+    for (const char* key : {"kind", "f", "arc", "contour", "closed", "junction"}) joint.erase(key);
+  doc.erase("junctions");
+  for (const char* key : {"junctions", "junction_splits", "junction_share", "junction_offset"})
+    doc["parameters"].erase(key);
+  return doc;
+}
+
+TEST(JsonReaders, SkeletonWrittenBeforeJunctionsReadsAsNow) {
+  // A run without junctions is what an older writer saw: its document read without the new keys
+  // gives the same document, the joint kinds (the root too), f, arcs and contours found again.
+  Computed r{make_necked_capsule(0.5, 6, 2.4, 0.3, 0.4, 60, 20), {}, {}};
+  r.params.simplify.persistence = 0.02;
+  r.params.skeleton.junctions.enabled = false;
+  r.result = run_pipeline(r.mesh, r.params, Stage::skeleton);
+  ASSERT_GE(r.result.skeleton->constrictions.size(), 1u);
+  const json doc = skeleton_document(r.mesh, source("capsule.off"), r.params, r.result);
+  const json old = without_junction_keys(doc);
+  ASSERT_FALSE(old["joints"][0].contains("kind"));
+  const SkeletonDocument d = skeleton_document_from_json(old, "old.json");
+  EXPECT_EQ(json_text(to_json(d)), json_text(doc));
+  expect_same_joints(d, *r.result.skeleton);
+  EXPECT_FALSE(d.parameters.junctions.enabled);
+
+  // The segmentation document's skeleton parameters likewise.
+  r.result = run_pipeline(r.mesh, r.params, Stage::segmentation);
+  json seg = segmentation_document(r.mesh, source("capsule.off"), r.params, r.result);
+  for (const char* key : {"junctions", "junction_splits", "junction_share", "junction_offset"})
+    seg["skeleton"].erase(key);
+  EXPECT_FALSE(segmentation_document_from_json(seg, "old.json").skeleton.junctions.enabled);
 }
 
 TEST(JsonReaders, SegmentationHierarchy) {
@@ -405,6 +485,40 @@ TEST(JsonReadersErrors, SkeletonAndSegmentationReferences) {
   doc["parameters"]["measure"] = "girth";
   expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
                      {"s.json: parameters.measure: unknown measure \"girth\""});
+  doc = sk;
+  doc["parameters"].erase("junction_share");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: parameters: missing key \"junction_share\""});
+  doc = sk;
+  doc["joints"][0]["kind"] = "knuckle";
+  expect_input_error(
+      [&] { skeleton_document_from_json(doc, "s.json"); },
+      {"s.json: joints[0].kind: unknown joint kind \"knuckle\" (node, root, constriction or junction)"});
+  doc = sk;
+  doc["joints"][0].erase("f");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: joints[0]: missing key \"f\""});
+  std::size_t articulation = 0;  // a constriction's joint
+  while (articulation < sk["joints"].size() && sk["joints"][articulation]["kind"] != "constriction")
+    ++articulation;
+  ASSERT_LT(articulation, sk["joints"].size());
+  doc = sk;
+  doc["joints"][articulation].erase("constriction");
+  expect_input_error(
+      [&] { skeleton_document_from_json(doc, "s.json"); },
+      {fmt::format("s.json: joints[{}]: missing key \"constriction\" (a constriction joint)", articulation)});
+  doc = sk;
+  doc["joints"][articulation].erase("contour");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {fmt::format("s.json: joints[{}]: missing key \"contour\"", articulation)});
+  doc = sk;
+  doc["joints"][0]["junction"] = sk["junctions"].size();
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: joints[0].junction: junction", "out of range"});
+  doc = without_junction_keys(sk);
+  doc["joints"][0].erase("node");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: joints[0]: missing key \"kind\""});
 
   const json seg = segmentation_document(r.mesh, source("c.off"), r.params, r.result);
   const std::size_t segments = seg["segments"].size();

@@ -111,7 +111,11 @@ json skeleton_params_json(const SkeletonParams& p) {
           {"neck_window", p.constrictions.neck_window},
           {"girth_rise", p.constrictions.girth_rise},
           {"perimeter_tolerance", p.constrictions.perimeter_tolerance},
-          {"suppression", p.constrictions.suppression}};
+          {"suppression", p.constrictions.suppression},
+          {"junctions", p.junctions.enabled},
+          {"junction_splits", p.junctions.splits},
+          {"junction_share", p.junctions.max_share},
+          {"junction_offset", p.junctions.offset}};
 }
 
 json segmentation_params_json(const SegmentationParams& p) {
@@ -204,12 +208,34 @@ json skeleton_body_json(const EnhancedSkeleton& sk) {
                              {"closed", k.closed},
                              {"contour", polyline_json(k.contour)}});
   }
+  json junctions = json::array();
+  for (std::size_t c = 0; c < sk.junctions.size(); ++c) {
+    const Junction& k = sk.junctions[c];
+    junctions.push_back({{"id", c},
+                         {"arc", k.arc},
+                         {"node", k.node},
+                         {"f", k.f},
+                         {"perimeter", k.perimeter},
+                         {"share", k.share},
+                         {"centroid", vec3_json(k.centroid)},
+                         {"closed", k.closed},
+                         {"contour", polyline_json(k.contour)}});
+  }
   json joints = json::array();
   for (std::size_t j = 0; j < sk.joints.size(); ++j) {
     const Joint& joint = sk.joints[j];
-    json e = {{"id", j}, {"position", vec3_json(joint.position)}};
+    json e = {{"id", j},
+              {"kind", std::string(joint_kind_name(joint.kind))},
+              {"position", vec3_json(joint.position)},
+              {"f", joint.f}};
     if (joint.node != kInvalid) e["node"] = joint.node;
     if (joint.constriction != kInvalid) e["constriction"] = joint.constriction;
+    if (joint.junction != kInvalid) e["junction"] = joint.junction;
+    if (joint.arc != kInvalid) {  // a constriction or a junction: the contour it stands at
+      e["arc"] = joint.arc;
+      e["contour"] = polyline_json(joint.contour);
+      e["closed"] = joint.closed;
+    }
     joints.push_back(e);
   }
   json bones = json::array();
@@ -221,11 +247,8 @@ json skeleton_body_json(const EnhancedSkeleton& sk) {
                      {"arc", bone.arc},
                      {"polyline", polyline_json(bone.polyline)}});
   }
-  return {{"nodes", nodes},
-          {"arcs", arcs},
-          {"constrictions", constrictions},
-          {"joints", joints},
-          {"bones", bones}};
+  return {{"nodes", nodes},         {"arcs", arcs},     {"constrictions", constrictions},
+          {"junctions", junctions}, {"joints", joints}, {"bones", bones}};
 }
 
 json segments_json(const Segmentation& s, const EnhancedSkeleton& sk) {

@@ -8,6 +8,7 @@
 #include "reebshape/common/error.hpp"
 #include "reebshape/io/json_formats.hpp"
 #include "reebshape/io/read_mesh.hpp"
+#include "reebshape/mesh/union_find.hpp"
 
 namespace reebshape {
 
@@ -215,6 +216,29 @@ MeasureKind measure(const At& at) {
   at.fail(fmt::format("unknown measure \"{}\" (curvature, perimeter or area)", name));
 }
 
+JointKind joint_kind(const At& at) {
+  const std::string name = at.string();
+  for (const JointKind k : {JointKind::node, JointKind::root, JointKind::constriction, JointKind::junction})
+    if (joint_kind_name(k) == name) return k;
+  at.fail(fmt::format("unknown joint kind \"{}\" (node, root, constriction or junction)", name));
+}
+
+/// Per node, whether it is the root of its graph component: the node of highest value, the first
+/// on ties (as compute_enhanced_skeleton picks it).
+std::vector<bool> root_nodes(const SkeletonDocument& d) {
+  detail::UnionFind components(d.nodes.size());
+  for (const SkeletonDocument::Arc& arc : d.arcs) components.unite(arc.from, arc.to);
+  std::vector<std::uint32_t> root(d.nodes.size(), kInvalid);
+  for (std::uint32_t n = 0; n < d.nodes.size(); ++n) {
+    std::uint32_t& r = root[components.find(n)];
+    if (r == kInvalid || d.nodes[n].value > d.nodes[r].value) r = n;
+  }
+  std::vector<bool> is_root(d.nodes.size(), false);
+  for (const std::uint32_t r : root)
+    if (r != kInvalid) is_root[r] = true;
+  return is_root;
+}
+
 RepairReport read_repairs(const At& at) {
   RepairReport r;
   r.welded_vertices = at.key("welded_vertices").size();
@@ -307,6 +331,14 @@ SkeletonParams read_skeleton_params(const At& at) {
   p.constrictions.girth_rise = at.key("girth_rise").real();
   p.constrictions.perimeter_tolerance = at.key("perimeter_tolerance").real();
   p.constrictions.suppression = at.key("suppression").real();
+  // Written before junctions: that run looked for none.
+  p.junctions.enabled = false;
+  if (at.has("junctions")) {
+    p.junctions.enabled = at.key("junctions").boolean();
+    p.junctions.splits = at.key("junction_splits").boolean();
+    p.junctions.max_share = at.key("junction_share").real();
+    p.junctions.offset = at.key("junction_offset").real();
+  }
   return p;
 }
 
@@ -515,7 +547,24 @@ SkeletonDocument skeleton_document_from_json(const json& document, const std::st
     k.contour = at.key("contour").polyline();
     d.constrictions.push_back(std::move(k));
   }
+  if (const auto junctions = root.optional_key("junctions")) {
+    for (std::size_t c = 0; c < junctions->array(); ++c) {
+      const At at = (*junctions)[c];
+      at.check_id(c);
+      SkeletonDocument::Junction k;
+      k.arc = at.key("arc").index(d.arcs.size(), "arc", "arcs");
+      k.node = at.key("node").index(d.nodes.size(), "node", "nodes");
+      k.f = at.key("f").level();
+      k.perimeter = at.key("perimeter").real();
+      k.share = at.key("share").real();
+      k.centroid = at.key("centroid").vec3();
+      k.closed = at.key("closed").boolean();
+      k.contour = at.key("contour").polyline();
+      d.junctions.push_back(std::move(k));
+    }
+  }
   const At joints = root.key("joints");
+  std::vector<bool> is_root;  // for joints without a kind
   for (std::size_t j = 0; j < joints.array(); ++j) {
     const At at = joints[j];
     at.check_id(j);
@@ -524,7 +573,33 @@ SkeletonDocument skeleton_document_from_json(const json& document, const std::st
     if (const auto n = at.optional_key("node")) joint.node = n->index(d.nodes.size(), "node", "nodes");
     if (const auto k = at.optional_key("constriction"))
       joint.constriction = k->index(d.constrictions.size(), "constriction", "constrictions");
-    d.joints.push_back(joint);
+    if (const auto k = at.optional_key("junction"))
+      joint.junction = k->index(d.junctions.size(), "junction", "junctions");
+    if (const auto kind = at.optional_key("kind")) {
+      joint.kind = joint_kind(*kind);
+      joint.f = at.key("f").level();
+      const bool articulation = joint.kind == JointKind::constriction || joint.kind == JointKind::junction;
+      const char* reference =
+          articulation ? (joint.kind == JointKind::junction ? "junction" : "constriction") : "node";
+      if (!at.has(reference))
+        at.fail(fmt::format("missing key \"{}\" (a {} joint)", reference, joint_kind_name(joint.kind)));
+      if (articulation) {
+        joint.arc = at.key("arc").index(d.arcs.size(), "arc", "arcs");
+        joint.contour = at.key("contour").polyline();
+        joint.closed = at.key("closed").boolean();
+      }
+    } else if (joint.constriction) {  // written before joints had kinds: as the writer now writes it
+      const SkeletonDocument::Constriction& k = d.constrictions[*joint.constriction];
+      joint.kind = JointKind::constriction;
+      joint.f = k.f, joint.arc = k.arc, joint.contour = k.contour, joint.closed = k.closed;
+    } else if (joint.node) {
+      if (is_root.empty()) is_root = root_nodes(d);
+      joint.kind = is_root[*joint.node] ? JointKind::root : JointKind::node;
+      joint.f = d.nodes[*joint.node].value;
+    } else {
+      at.fail("missing key \"kind\"");
+    }
+    d.joints.push_back(std::move(joint));
   }
   const At bones = root.key("bones");
   for (std::size_t b = 0; b < bones.array(); ++b) {
@@ -590,11 +665,34 @@ json to_json(const SkeletonDocument& d) {
                              {"closed", k.closed},
                              {"contour", polyline_json(k.contour)}});
   }
+  json junctions = json::array();
+  for (std::size_t c = 0; c < d.junctions.size(); ++c) {
+    const SkeletonDocument::Junction& k = d.junctions[c];
+    junctions.push_back({{"id", c},
+                         {"arc", k.arc},
+                         {"node", k.node},
+                         {"f", k.f},
+                         {"perimeter", k.perimeter},
+                         {"share", k.share},
+                         {"centroid", vec3_json(k.centroid)},
+                         {"closed", k.closed},
+                         {"contour", polyline_json(k.contour)}});
+  }
   json joints = json::array();
   for (std::size_t j = 0; j < d.joints.size(); ++j) {
-    json e = {{"id", j}, {"position", vec3_json(d.joints[j].position)}};
-    if (d.joints[j].node) e["node"] = *d.joints[j].node;
-    if (d.joints[j].constriction) e["constriction"] = *d.joints[j].constriction;
+    const SkeletonDocument::Joint& joint = d.joints[j];
+    json e = {{"id", j},
+              {"kind", std::string(joint_kind_name(joint.kind))},
+              {"position", vec3_json(joint.position)},
+              {"f", joint.f}};
+    if (joint.node) e["node"] = *joint.node;
+    if (joint.constriction) e["constriction"] = *joint.constriction;
+    if (joint.junction) e["junction"] = *joint.junction;
+    if (joint.arc) {
+      e["arc"] = *joint.arc;
+      e["contour"] = polyline_json(joint.contour);
+      e["closed"] = joint.closed;
+    }
     joints.push_back(e);
   }
   json bones = json::array();
@@ -616,6 +714,7 @@ json to_json(const SkeletonDocument& d) {
               {"nodes", nodes},
               {"arcs", arcs},
               {"constrictions", constrictions},
+              {"junctions", junctions},
               {"joints", joints},
               {"bones", bones}};
   if (d.simplification) doc["simplification"] = simplification_to_json(*d.simplification);

@@ -27,8 +27,9 @@
 /// ("g.json: arcs[3].from: node 17 out of range (12 nodes)"), or "FILE: byte N: not JSON: ..." for
 /// text that does not parse (N the 0-based offset where the parser stopped). Checked: the format
 /// name and version, every key's presence and type, unsigned integers, node / arc / joint /
-/// constriction / segment references in range, ids equal to indices, loops = arcs - nodes +
-/// components, node types and measure names.
+/// constriction / junction / segment references in range, ids equal to indices, loops = arcs -
+/// nodes + components, node types, joint kinds (and that a joint has the reference its kind
+/// names) and measure names.
 /// Cost: linear in the file.
 #pragma once
 
@@ -131,9 +132,24 @@ struct SkeletonDocument {
     bool closed = false;
     std::vector<Vec3> contour;
   };
+  struct Junction {
+    std::uint32_t arc = 0, node = 0;  ///< the arc it cuts and the saddle
+    double f = 0, perimeter = 0, share = 0;
+    Vec3 centroid;
+    bool closed = false;
+    std::vector<Vec3> contour;
+  };
+  /// A document written before joints had kinds (no "kind") reads as the writer now writes it:
+  /// the kind from the reference (root: the node of highest value of its graph component), f,
+  /// arc, contour and closed from the node or constriction.
   struct Joint {
     Vec3 position;
-    std::optional<std::uint32_t> node, constriction;
+    JointKind kind = JointKind::node;
+    double f = 0;  ///< +infinity for a null
+    std::optional<std::uint32_t> node, constriction, junction;
+    std::optional<std::uint32_t> arc;  ///< constriction and junction joints
+    std::vector<Vec3> contour;         ///< constriction and junction joints
+    bool closed = false;
   };
   struct Bone {
     std::uint32_t from = 0, to = 0, arc = 0;  ///< joints, and the arc it follows
@@ -149,7 +165,8 @@ struct SkeletonDocument {
   MeshInfo mesh;
   FieldInfo field;
   /// The keys of `parameters` (skeleton_params_json); constriction_measure is also `measure`.
-  /// Members the format does not hold keep their defaults.
+  /// Members the format does not hold keep their defaults; a document without the junction keys
+  /// (written before junctions) has junctions.enabled = false, as its run looked for none.
   SkeletonParams parameters;
   std::int64_t loops = 0;
   std::size_t components = 0;
@@ -157,6 +174,7 @@ struct SkeletonDocument {
   std::vector<Node> nodes;
   std::vector<Arc> arcs;
   std::vector<Constriction> constrictions;
+  std::vector<Junction> junctions;  ///< none in a document written before junctions
   std::vector<Joint> joints;
   std::vector<Bone> bones;
   std::optional<Inside> inside;  ///< `skeleton --check-inside`
