@@ -133,8 +133,18 @@ FeaturePoints find_feature_points(const Mesh& mesh, const Topology& topology, co
         break;
       }
   }
-  // Stronger first: farther from both diameter ends; the diameter's ends lead.
   const auto strength = [&](std::uint32_t v) { return f1[v] + f2[v]; };
+  // A confirmed point sits where f1 peaks, on the side of the extremity away from s1; the tip is
+  // where both distances are large: the maximum of f1 + f2 within the neighbourhood.
+  if (params.refine) {
+    for (auto it = candidates.begin() + ends; it != candidates.end(); ++it) {
+      std::uint32_t best = *it;
+      for (const BallVertex& b : edge_graph_ball(mesh, topology, *it, neighbourhood[topology.vertex_component[*it]]))
+        if (strength(b.vertex) > strength(best) || (strength(b.vertex) == strength(best) && b.vertex > best)) best = b.vertex;
+      *it = best;
+    }
+  }
+  // Stronger first: farther from both diameter ends; the diameter's ends lead.
   std::stable_sort(candidates.begin() + ends, candidates.end(),
                    [&](std::uint32_t a, std::uint32_t b) { return strength(a) > strength(b); });
   std::vector<std::uint8_t> taken(mesh.vertex_count(), 0);  // within merge radius of a kept point

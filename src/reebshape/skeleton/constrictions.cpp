@@ -63,11 +63,13 @@ std::vector<ProfileMinimum> find_constrictions(const ArcProfile& profile, const 
     }
     if (!params.negative_only) prominence /= std::max(std::abs(g[i]), 1e-300);
     if (prominence < params.min_prominence) continue;
-    // A true neck: the narrowest contour near the minimum (the perimeter's and the curvature's
-    // minima can be a sample apart), and walking away from that one on each side the girth reaches
-    // (1 + rise) times its own within the window, no contour on the way much thinner.
+    // The girth supports a minimum of g, it does not veto it (elbows and knees bend at nearly
+    // constant girth), except on a taper: a tentacle narrowing steadily through the minimum, which
+    // must then be `taper_prominence` deep. From the narrowest contour near the minimum (downhill
+    // in P, at most half the window away: the two minima can be a few samples apart), each side
+    // within the window either rises by the factor (1 + rise), falls by it, or neither.
     const double window = params.neck_window * radius(i);
-    std::size_t narrow = i;  // downhill in P from i, to its local minimum (not to a tip beyond)
+    std::size_t narrow = i;
     for (;;) {
       std::size_t next = narrow;
       if (narrow > 0 && p[narrow - 1] < p[next]) next = narrow - 1;
@@ -75,24 +77,18 @@ std::vector<ProfileMinimum> find_constrictions(const ArcProfile& profile, const 
       if (next == narrow || std::abs(s[next] - s[i]) > 0.5 * window) break;
       narrow = next;
     }
-    const double rise = (1 + params.girth_rise) * p[narrow];
-    double thinnest = p[narrow];
-    bool left_rises = false, right_rises = false;
-    for (std::size_t j = narrow; j-- > 0 && std::abs(s[j] - s[narrow]) <= window;) {
-      if (p[j] >= rise) {
-        left_rises = true;
-        break;
+    const double up = (1 + params.girth_rise) * p[narrow], down = p[narrow] / (1 + params.girth_rise);
+    const auto side = [&](int step) {  // +1: rises first, -1: falls first, 0: neither in the window
+      for (auto j = static_cast<std::ptrdiff_t>(narrow) + step;
+           j >= 0 && j < static_cast<std::ptrdiff_t>(n) && std::abs(s[j] - s[narrow]) <= window; j += step) {
+        if (p[j] >= up) return 1;
+        if (p[j] <= down) return -1;
       }
-      thinnest = std::min(thinnest, p[j]);
-    }
-    for (std::size_t j = narrow + 1; j < n && std::abs(s[j] - s[narrow]) <= window; ++j) {
-      if (p[j] >= rise) {
-        right_rises = true;
-        break;
-      }
-      thinnest = std::min(thinnest, p[j]);
-    }
-    if (!left_rises || !right_rises || p[narrow] > (1 + params.perimeter_tolerance) * thinnest) continue;
+      return 0;
+    };
+    const int before = side(-1), after = side(1);
+    const bool taper = before * after == -1;
+    if (taper && prominence < params.taper_prominence) continue;
     candidates.push_back({static_cast<std::uint32_t>(i), g[i], prominence});
   }
   // Non-maximum suppression, deepest first.

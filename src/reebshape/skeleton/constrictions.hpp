@@ -39,14 +39,16 @@ struct ConstrictionParams {
   /// Minima in the first or last `end_margin` of the arc's f-range are dropped: contours next to a
   /// node are shaped by the junction, not by the limb.
   double end_margin = 0.05;
-  /// A true neck, not a bend of constant girth: from the narrowest contour next to the minimum
-  /// (downhill in perimeter, at most half the window away: the two minima can be a few samples
-  /// apart), the smoothed perimeter rises to at least (1 + girth_rise) times its own within
-  /// `neck_window` contour radii on each side, and no contour before those two points is more than
-  /// `perimeter_tolerance` thinner.
+  /// The girth supports a minimum of g and never vetoes it, except on a taper: from the narrowest
+  /// contour next to the minimum (downhill in perimeter, at most half the window away), the
+  /// smoothed perimeter reaches (1 + girth_rise) times its own on one side and falls to 1/(1 +
+  /// girth_rise) of it on the other within `neck_window` contour radii (a tentacle narrowing
+  /// steadily). A minimum on a taper needs `taper_prominence`. `perimeter_tolerance` is kept for
+  /// the format (reebshape.skeleton/1 writes it) and no longer used.
   double neck_window = 3.0;
   double girth_rise = 0.025;
   double perimeter_tolerance = 0.1;
+  double taper_prominence = 0.05;
   /// Non-maximum suppression: of two minima closer than `suppression` times the smaller of their
   /// contour radii along the arc, the deeper is kept.
   double suppression = 1.5;

@@ -7,20 +7,33 @@
 namespace reebshape {
 namespace {
 
-/// Walking from the saddle end of the arc, the first sample at least `offset` radii from it.
-std::optional<std::uint32_t> junction_sample(const std::vector<ContourSample>& s, bool saddle_at_upper,
-                                             double offset) {
+/// The sample of the arc nearest to `offset` radii from the saddle's level, among the closed contours
+/// of the arc's half next to it. The distance of a sample from the saddle's level is its level gap
+/// times the arc's length per unit of f next to the saddle (the centroids' spacing over the levels'),
+/// so the choice does not depend on how densely the arc is sampled.
+std::optional<std::uint32_t> junction_sample(const std::vector<ContourSample>& s, double saddle_f,
+                                             bool saddle_at_upper, double offset) {
   const std::size_t n = s.size();
-  if (n == 0) return std::nullopt;
+  if (n < 2) return std::nullopt;
   const auto at = [&](std::size_t k) { return saddle_at_upper ? n - 1 - k : k; };
-  double along = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k > 0) along += norm(s[at(k)].centroid - s[at(k - 1)].centroid);
-    const double radius = s[at(k)].perimeter / (2 * std::numbers::pi);
-    if (along >= offset * radius && s[at(k)].closed) return static_cast<std::uint32_t>(at(k));
-    if (k > n / 2) break;  // a limb's base is in the half next to its saddle
+  const std::size_t half = std::max<std::size_t>(1, n / 2);
+  double length = 0, levels = 0;
+  for (std::size_t k = 1; k <= std::min<std::size_t>(half, 4); ++k) {
+    length += norm(s[at(k)].centroid - s[at(k - 1)].centroid);
+    levels += std::abs(s[at(k)].f - s[at(k - 1)].f);
   }
-  return std::nullopt;
+  if (!(levels > 0)) return std::nullopt;
+  const double per_level = length / levels;
+  std::optional<std::uint32_t> best;
+  double best_gap = 0;
+  for (std::size_t k = 0; k < half; ++k) {
+    const ContourSample& c = s[at(k)];
+    if (!c.closed) continue;
+    const double radius = c.perimeter / (2 * std::numbers::pi);
+    const double gap = std::abs(std::abs(saddle_f - c.f) * per_level - offset * radius);
+    if (!best || gap < best_gap) best = static_cast<std::uint32_t>(at(k)), best_gap = gap;
+  }
+  return best;
 }
 
 }  // namespace
@@ -44,7 +57,7 @@ std::vector<ArcJunction> find_junctions(const ReebGraph& graph,
     double total = 0;
     for (std::size_t b = 0; b < arcs.size(); ++b) {
       const bool upper = graph.arcs[arcs[b]].upper == node;
-      at[b] = junction_sample(samples[arcs[b]], upper, params.offset);
+      at[b] = junction_sample(samples[arcs[b]], graph.nodes[node].value, upper, params.offset);
       // A branch without a clean contour still counts in the girth, at its saddle-side sample.
       const std::vector<ContourSample>& s = samples[arcs[b]];
       if (!s.empty()) total += at[b] ? s[*at[b]].perimeter : (upper ? s.back() : s.front()).perimeter;

@@ -7,10 +7,11 @@
 /// limb is a branch of a join saddle (one of the two or more arcs coming up into it: f rises from
 /// the extremities to the core for the features, geodesic and integral fields) that carries at most
 /// `max_share` of the branches' total girth next to the saddle (two legs meeting are both limbs,
-/// 1/2 each; a torso meeting an arm is not, the arm is). Its junction is the first contour at least
-/// `offset` contour radii from the saddle end along the arc's centroids: the contours nearer are
-/// the saddle's flare, wrapped around the junction. On the development landmarks the marked
-/// junctions (outer limb-body points) lie 0 to 1 contour radius from the saddle end (docs/landmarks.md).
+/// 1/2 each; a torso meeting an arm is not, the arm is). Its junction is the closed contour nearest
+/// to `offset` contour radii below the saddle's level (distance along the arc's centroids), in the
+/// arc's half next to the saddle: the limb's last whole contour before it merges into the body. On
+/// the development landmarks the marked junctions (outer limb-body points) lie 0 to 1 contour
+/// radius from the saddle end (docs/landmarks.md).
 ///
 /// Inputs: per arc, its contour samples; the graph's arcs and node types; JunctionParams.
 /// Outputs: the junctions (arc, sample, saddle, girth share), by arc then sample.
@@ -33,8 +34,8 @@ struct JunctionParams {
   bool splits = false;
   /// A limb carries at most this share of its saddle's branches' girth (perimeter).
   double max_share = 0.6;
-  /// The junction contour's distance from the saddle end, in contour radii (P/2π) along the arc.
-  double offset = 0.5;
+  /// The junction contour's distance below the saddle's level, in contour radii (P/2π) along the arc.
+  double offset = 0.25;
 };
 
 struct ArcJunction {

@@ -10,6 +10,7 @@
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/analysis.hpp"
 #include "reebshape/mesh/normals.hpp"
+#include "reebshape/mesh/union_find.hpp"
 
 namespace reebshape {
 
@@ -148,36 +149,59 @@ EnhancedSkeleton compute_enhanced_skeleton(const Mesh& mesh, const Topology& top
   }
   sk.seconds.embedding = seconds_since(t0);
 
-  // Constrictions per arc.
+  // Constrictions per arc, at the measure's scale and, for the curvature, at the finer one too
+  // (a crease shows at a small radius, not at the contour's); a fine one is kept where no coarse
+  // one is close.
   t0 = std::chrono::steady_clock::now();
   ConstrictionParams cp = params.constrictions;
   cp.negative_only = params.constriction_measure == MeasureKind::curvature;
+  std::vector<std::vector<ContourMeasures>> fine;
+  if (cp.negative_only && params.fine_curvature_radius > 0) {
+    MeasureParams fp = mp;
+    fp.curvature_radius = params.fine_curvature_radius;
+    fine = compute_contour_measures(indexer, field, target, samples, fp);
+  }
+  const auto radius_of = [](double perimeter) { return perimeter / (2 * std::numbers::pi); };
   for (std::uint32_t a = 0; a < target.arcs.size(); ++a) {
     const auto& s = samples[a];
-    std::vector<double> f(s.size()), g(s.size()), p(s.size());
-    std::vector<Vec3> c(s.size());
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      f[i] = s[i].f;
-      g[i] = measure_value(measures[a][i], params.constriction_measure);
-      p[i] = s[i].perimeter;
-      c[i] = s[i].centroid;
+    const std::size_t first = sk.constrictions.size();
+    for (const auto* m : {&measures, &fine}) {
+      if (m->empty()) continue;
+      std::vector<double> f(s.size()), g(s.size()), p(s.size());
+      std::vector<Vec3> c(s.size());
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        f[i] = s[i].f;
+        g[i] = measure_value((*m)[a][i], params.constriction_measure);
+        p[i] = s[i].perimeter;
+        c[i] = s[i].centroid;
+      }
+      const ArcProfile profile{
+          f, g, p, c, target.nodes[target.arcs[a].lower].value, target.nodes[target.arcs[a].upper].value};
+      const std::size_t coarse_end = sk.constrictions.size();
+      for (const ProfileMinimum& pm : find_constrictions(profile, cp)) {
+        Constriction k;
+        k.arc = a;
+        k.sample = pm.sample;
+        k.f = s[pm.sample].f;
+        k.g = pm.g;
+        k.prominence = pm.prominence;
+        k.perimeter = s[pm.sample].perimeter;
+        k.fine = m == &fine;
+        // The skeleton's point at this contour (the smoothed centroid).
+        k.centroid = sk.arcs[a].polyline[pm.sample + 1];
+        const bool near = std::any_of(sk.constrictions.begin() + first, sk.constrictions.begin() + coarse_end,
+                                      [&](const Constriction& o) {
+                                        return norm(o.centroid - k.centroid) <
+                                               cp.suppression * std::min(radius_of(o.perimeter), radius_of(k.perimeter));
+                                      });
+        if (near) continue;
+        k.contour = s[pm.sample].polyline;
+        k.closed = s[pm.sample].closed;
+        sk.constrictions.push_back(std::move(k));
+      }
     }
-    const ArcProfile profile{
-        f, g, p, c, target.nodes[target.arcs[a].lower].value, target.nodes[target.arcs[a].upper].value};
-    for (const ProfileMinimum& m : find_constrictions(profile, cp)) {
-      Constriction k;
-      k.arc = a;
-      k.sample = m.sample;
-      k.f = s[m.sample].f;
-      k.g = m.g;
-      k.prominence = m.prominence;
-      k.perimeter = s[m.sample].perimeter;
-      // The skeleton's point at this contour (the smoothed centroid).
-      k.centroid = sk.arcs[a].polyline[m.sample + 1];
-      k.contour = s[m.sample].polyline;
-      k.closed = s[m.sample].closed;
-      sk.constrictions.push_back(std::move(k));
-    }
+    std::sort(sk.constrictions.begin() + first, sk.constrictions.end(),
+              [](const Constriction& x, const Constriction& y) { return x.sample < y.sample; });
   }
   // Limb junctions; a constriction close by is the articulation already.
   for (const ArcJunction& j : find_junctions(target, samples, params.junctions)) {
@@ -194,13 +218,9 @@ EnhancedSkeleton compute_enhanced_skeleton(const Mesh& mesh, const Topology& top
   // The deformation skeleton: joints = nodes (the highest of each graph component is the root),
   // then each arc's articulations in increasing f; each arc cut at them into bones.
   {
-    std::vector<std::uint32_t> component(target.nodes.size());
-    for (std::uint32_t n = 0; n < component.size(); ++n) component[n] = n;
-    const auto find = [&](std::uint32_t n) {
-      while (component[n] != n) n = component[n] = component[component[n]];
-      return n;
-    };
-    for (const ReebArc& arc : target.arcs) component[find(arc.lower)] = find(arc.upper);
+    detail::UnionFind components(target.nodes.size());
+    for (const ReebArc& arc : target.arcs) components.unite(arc.lower, arc.upper);
+    const auto find = [&](std::uint32_t n) { return components.find(n); };
     std::vector<std::uint32_t> root(target.nodes.size(), kInvalid);
     for (std::uint32_t n = 0; n < target.nodes.size(); ++n) {
       std::uint32_t& r = root[find(n)];

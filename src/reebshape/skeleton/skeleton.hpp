@@ -36,6 +36,10 @@ struct SkeletonParams {
   /// look for plain minima of girth, with relative prominence).
   MeasureKind constriction_measure = MeasureKind::curvature;
   ConstrictionParams constrictions;
+  /// For the curvature measure: constrictions are also looked for in g at this sphere radius
+  /// (fraction of the contour radius, like MeasureParams::curvature_radius), kept where none of
+  /// the main scale is close; 0 looks at one scale only. Costs a second set of index queries.
+  double fine_curvature_radius = 0;
   JunctionParams junctions;
   /// Umbrella smoothing passes (weight 1/2) of each arc's polyline, ends fixed.
   int embedding_smoothing = 2;
@@ -65,6 +69,7 @@ struct Constriction {
   double g = 0;           ///< the (smoothed) measure at the minimum
   double prominence = 0;  ///< see ConstrictionParams::min_prominence
   double perimeter = 0;
+  bool fine = false;  ///< found at SkeletonParams::fine_curvature_radius only
   Vec3 centroid{};
   std::vector<Vec3> contour;  ///< the constriction's polyline on the surface
   bool closed = false;
