@@ -1,6 +1,6 @@
 // `reebshape skeleton MESH -o skeleton.json`: the enhanced topological skeleton (contours and
-// their geometric measures along every arc of the Reeb graph, constrictions, embedding, the
-// deformation skeleton), as JSON, a picture, OBJ polylines and one g(f) plot per arc.
+// their geometric measures along every arc of the Reeb graph, constrictions, limb junctions,
+// embedding, the deformation skeleton), as JSON, a picture, OBJ polylines and one g(f) plot per arc.
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -37,13 +37,18 @@ struct SkeletonCommandOptions {
   PictureOptions picture;
 };
 
+// Constrictions red, junctions orange, in the picture and the plots.
+constexpr Color kConstrictionRgb{230, 40, 40}, kJunctionRgb{240, 150, 20};
+
 Image render_skeleton(const Mesh& mesh, const EnhancedSkeleton& sk, const PictureOptions& picture) {
   RenderParams params;
   apply_picture_options(picture, params);
   params.surface = {215, 215, 222};
   params.overlay.show_hidden = true;
   for (const Constriction& k : sk.constrictions)
-    params.overlay.polylines.push_back({k.contour, {230, 40, 40}, 2.0, k.closed});
+    params.overlay.polylines.push_back({k.contour, kConstrictionRgb, 2.0, k.closed});
+  for (const Junction& k : sk.junctions)
+    params.overlay.polylines.push_back({k.contour, kJunctionRgb, 2.0, k.closed});
   for (const Bone& bone : sk.bones) {
     if (bone.polyline.size() < 2) continue;
     params.overlay.polylines.push_back({bone.polyline, {25, 25, 60}, 3.0, false});
@@ -51,7 +56,8 @@ Image render_skeleton(const Mesh& mesh, const EnhancedSkeleton& sk, const Pictur
   for (const SkeletonNode& n : sk.nodes)
     params.overlay.points.push_back({n.position, node_type_rgb(n.type), 5.0, {}});
   for (const Constriction& k : sk.constrictions)
-    params.overlay.points.push_back({k.centroid, {230, 40, 40}, 5.0, {}});
+    params.overlay.points.push_back({k.centroid, kConstrictionRgb, 5.0, {}});
+  for (const Junction& k : sk.junctions) params.overlay.points.push_back({k.centroid, kJunctionRgb, 5.0, {}});
   return render_mesh(mesh, params);
 }
 
@@ -74,7 +80,7 @@ std::string skeleton_obj(const EnhancedSkeleton& sk) {
   return s;
 }
 
-// One plot of g against f per arc that has samples, constrictions marked.
+// One plot of g against f per arc that has samples, constrictions and junctions marked.
 void write_plots(const std::filesystem::path& dir, const EnhancedSkeleton& sk, MeasureKind kind,
                  const std::string& field_name) {
   std::filesystem::create_directories(dir);
@@ -98,7 +104,11 @@ void write_plots(const std::filesystem::path& dir, const EnhancedSkeleton& sk, M
     for (const Constriction& k : sk.constrictions)
       if (k.arc == a)
         plot.markers.push_back(
-            {k.f, measure_value(arc.measures[k.sample], kind), {220, 30, 30}, 5, "constriction"});
+            {k.f, measure_value(arc.measures[k.sample], kind), kConstrictionRgb, 5, "constriction"});
+    for (const Junction& k : sk.junctions)
+      if (k.arc == a)
+        plot.markers.push_back(
+            {k.f, measure_value(arc.measures[k.sample], kind), kJunctionRgb, 5, "junction"});
     const std::vector<std::uint8_t> png = encode_png(render_plot(plot));
     write_file_atomically(dir / fmt::format("arc_{:03}.png", a),
                           std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
@@ -112,10 +122,12 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
   add_graph_options(app, o->input, kSkeletonSimplifyPersistence);
   add_skeleton_options(app, o->skeleton);
   app.add_option("-o,--output", o->output, "the skeleton as JSON (reebshape.skeleton/1)");
-  app.add_option("--png", o->png, "picture: the shaded mesh with the skeleton, constrictions in red");
+  app.add_option("--png", o->png,
+                 "picture: the shaded mesh with the skeleton, constrictions in red, junctions in orange");
   add_picture_options(app, o->picture, "--png ");
   app.add_option("--obj", o->obj, "the deformation skeleton as OBJ (joints as points, bones as polylines)");
-  app.add_option("--plot-dir", o->plot_dir, "one PNG plot of g against f per arc, constrictions marked");
+  app.add_option("--plot-dir", o->plot_dir,
+                 "one PNG plot of g against f per arc, constrictions and junctions marked");
   app.add_option("--vertex-arcs", o->vertex_arcs, "per vertex, its arc id (-1 for a node), one per line");
   app.add_flag("--check-inside", o->check_inside,
                "report how many skeleton points lie inside the mesh (winding number; O(points x faces))");
@@ -170,11 +182,11 @@ Runner add_skeleton_command(CLI::App& app, const Context& ctx) {
     if (!ctx.quiet) {
       std::size_t samples = 0;
       for (const SkeletonArc& arc : sk.arcs) samples += arc.samples.size();
-      fmt::print("{}, field {}: {} ({}), {}, {} contours, {}, {} joints, {} bones\n", o->input.mesh,
-                 run.result.field.field.name, plural(sk.nodes.size(), "node", "nodes"), node_type_summary(graph),
-                 plural(sk.arcs.size(), "arc", "arcs"), samples,
-                 plural(sk.constrictions.size(), "constriction", "constrictions"), sk.joints.size(),
-                 sk.bones.size());
+      fmt::print("{}, field {}: {} ({}), {}, {} contours, {}, {}, {} joints, {} bones\n", o->input.mesh,
+                 run.result.field.field.name, plural(sk.nodes.size(), "node", "nodes"),
+                 node_type_summary(graph), plural(sk.arcs.size(), "arc", "arcs"), samples,
+                 plural(sk.constrictions.size(), "constriction", "constrictions"),
+                 plural(sk.junctions.size(), "junction", "junctions"), sk.joints.size(), sk.bones.size());
       if (o->check_inside)
         fmt::print("  skeleton points inside the mesh: {} of {}\n", inside.inside, inside.points);
       fmt::print("  seconds: field {:.3f}, reeb {:.3f}, contours {:.3f}, measures {:.3f}, total {:.3f}\n",

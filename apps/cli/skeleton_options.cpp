@@ -48,6 +48,21 @@ void add_skeleton_options(CLI::App& app, SkeletonOptions& o) {
                  "a constriction's perimeter is within this fraction of a local perimeter minimum")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option(
+         "--junctions", p.junctions.enabled,
+         "the skeleton's limb junctions: joints where a limb meets the body without narrowing (false: none)")
+      ->capture_default_str();
+  app.add_flag("--junction-splits", p.junctions.splits,
+               "junctions also on the branches above split saddles (limbs hanging above a split, "
+               "e.g. for a height field)");
+  app.add_option("--junction-share", p.junctions.max_share,
+                 "a limb carries at most this share of its saddle's branches' girth")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--junction-offset", p.junctions.offset,
+                 "a junction's distance from its saddle, in contour radii (P/2pi) along the arc")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 }
 
 SkeletonParams SkeletonOptions::resolved() const {

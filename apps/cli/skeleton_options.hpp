@@ -1,5 +1,5 @@
-// The parameters of the enhanced skeleton (contours, measures, constrictions), shared by the
-// commands built on it (skeleton, segment, segment-all).
+// The parameters of the enhanced skeleton (contours, measures, constrictions, junctions), shared
+// by the commands built on it (skeleton, segment, segment-all).
 #pragma once
 
 #include <string>
@@ -19,7 +19,7 @@ struct SkeletonOptions {
   SkeletonParams resolved() const;
 };
 
-/// Registers --g, --samples, --every-vertex, the curvature and the constriction parameters.
+/// Registers --g, --samples, --every-vertex, the curvature, constriction and junction parameters.
 void add_skeleton_options(CLI::App& app, SkeletonOptions& o);
 
 }  // namespace reebshape::cli

@@ -36,7 +36,8 @@ TEST(CliSkeleton, NeckedCapsuleEveryOutput) {
   const json j = json::parse(read_text(out));
   EXPECT_EQ(j["format"], "reebshape.skeleton/1");
   EXPECT_EQ(j["field"]["name"], "height");
-  for (const char* key : {"nodes", "arcs", "constrictions", "joints", "bones", "seconds", "parameters"})
+  for (const char* key :
+       {"nodes", "arcs", "constrictions", "junctions", "joints", "bones", "seconds", "parameters"})
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* step : {"read", "field", "reeb", "contours", "measures", "constrictions", "total"})
     EXPECT_TRUE(j["seconds"].contains(step)) << step;
@@ -49,7 +50,10 @@ TEST(CliSkeleton, NeckedCapsuleEveryOutput) {
   const json& c = j["constrictions"][0];
   EXPECT_NEAR(c["centroid"][2].get<double>(), 2.4, 0.12);  // the neck's height, within 2 % of 6
   EXPECT_GT(c["contour"].size(), 10u);
-  EXPECT_EQ(j["joints"].size(), j["nodes"].size() + 1);
+  EXPECT_TRUE(j["junctions"].empty());  // a capsule along its axis has no saddle
+  EXPECT_NE(r.out.find("0 junctions"), std::string::npos) << r.out;
+  EXPECT_EQ(j["joints"].size(), j["nodes"].size() + j["constrictions"].size() + j["junctions"].size());
+  EXPECT_EQ(j["joints"].back()["kind"], "constriction");
   EXPECT_EQ(j["bones"].size(), 2u);
   for (const json& n : j["nodes"])
     for (const char* key : {"id", "type", "value", "position", "vertex"}) EXPECT_TRUE(n.contains(key)) << key;
@@ -76,6 +80,35 @@ TEST(CliSkeleton, BundledHumanHasItsLimbs) {
   EXPECT_EQ(minima, 5u);  // head, hands and feet: the feature points
   EXPECT_EQ(j["loops"], 0);
   EXPECT_EQ(j["inside"]["inside"], j["inside"]["points"]);  // the embedding stays in the body
+  // Joints: the nodes (one root: one component), then the constrictions and the junctions where
+  // the limbs join, each at its contour on its arc; every bone runs between two joints.
+  EXPECT_GE(j["junctions"].size(), 1u);
+  ASSERT_EQ(j["joints"].size(), j["nodes"].size() + j["constrictions"].size() + j["junctions"].size());
+  std::size_t roots = 0;
+  for (const json& joint : j["joints"]) {
+    const std::string kind = joint["kind"];
+    roots += kind == "root";
+    if (kind == "constriction" || kind == "junction") {
+      const json& cut = j[kind + "s"][joint[kind].get<std::size_t>()];
+      EXPECT_EQ(joint["arc"], cut["arc"]);
+      EXPECT_EQ(joint["contour"], cut["contour"]);
+      EXPECT_FALSE(joint["contour"].empty());
+    } else {
+      EXPECT_EQ(joint["node"], joint["id"]);
+    }
+  }
+  EXPECT_EQ(roots, 1u);
+  EXPECT_EQ(j["bones"].size(), j["arcs"].size() + j["constrictions"].size() + j["junctions"].size());
+
+  // --junctions false: none, and joints at the nodes and constrictions only.
+  const auto off = run_cli("-q skeleton " + quote(source_path("data/human/human_man.obj").string()) + " -o " +
+                           quote(out.string()) + " --junctions false");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  const json k = json::parse(read_text(out));
+  EXPECT_TRUE(k["junctions"].empty());
+  EXPECT_EQ(k["parameters"]["junctions"], false);
+  EXPECT_EQ(k["joints"].size(), k["nodes"].size() + k["constrictions"].size());
+  EXPECT_EQ(k["constrictions"], j["constrictions"]);
 }
 
 TEST(CliSkeleton, Refusals) {
@@ -98,6 +131,12 @@ TEST(CliSkeleton, Refusals) {
   expect_refused("skeleton " + quote(torus) + " --curvature-radius 0 -o " + quote(out.string()),
                  "zero radius");
   expect_refused("skeleton " + quote(torus) + " -o " + quote((dir / "no" / "s.json").string()), "no folder");
+  expect_refused("skeleton " + quote(torus) + " --junction-share 1.5 -o " + quote(out.string()),
+                 "share above 1");
+  expect_refused("skeleton " + quote(torus) + " --junction-offset -1 -o " + quote(out.string()),
+                 "negative offset");
+  expect_refused("skeleton " + quote(torus) + " --junctions maybe -o " + quote(out.string()),
+                 "not a boolean");
 }
 
 }  // namespace

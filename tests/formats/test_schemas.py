@@ -115,6 +115,55 @@ class Outputs(unittest.TestCase):
         self.assertIn("inside", load("necked-skeleton.json"))
         self.assertGreaterEqual(len(load("necked-skeleton.json")["constrictions"]), 1)
         self.assertEqual(load("components-skeleton.json")["loops"], 1)  # the torus
+        self.assertGreaterEqual(len(load("human-skeleton.json")["junctions"]), 1)  # where the limbs join
+
+    def test_skeleton_joints(self):
+        """The keys the schema leaves optional for older documents are always written now."""
+        for name in ("human-skeleton.json", "necked-skeleton.json", "components-skeleton.json"):
+            with self.subTest(name):
+                doc = load(name)
+                self.assertIn("junctions", doc)
+                self.assertLessEqual({"junctions", "junction_splits", "junction_share", "junction_offset"},
+                                     set(doc["parameters"]))
+                joints = doc["joints"]
+                self.assertEqual(len(joints), len(doc["nodes"]) + len(doc["constrictions"]) + len(doc["junctions"]))
+                for j in joints:
+                    self.assertIn("f", j)
+                    if j["kind"] in ("constriction", "junction"):  # after the nodes, at its contour
+                        self.assertGreaterEqual(j["id"], len(doc["nodes"]))
+                        cut = doc[j["kind"] + "s"][j[j["kind"]]]
+                        self.assertTrue(j["contour"], j["id"])
+                        self.assertEqual((j["arc"], j["f"], j["contour"]), (cut["arc"], cut["f"], cut["contour"]))
+                    else:
+                        self.assertEqual(j["node"], j["id"])  # joint i = node i
+                roots = [j for j in joints if j["kind"] == "root"]
+                self.assertEqual(len(roots), doc["components"])
+
+    def test_skeleton_schema_joint_kinds(self):
+        v = self.schemas["skeleton-1"]
+        doc = load("human-skeleton.json")
+        articulation = next(i for i, j in enumerate(doc["joints"]) if j["kind"] == "junction")
+        for mutate in (lambda d: d["joints"][0].update(kind="knuckle"),
+                       lambda d: d["joints"][0].pop("f"),
+                       lambda d: d["joints"][0].pop("node"),
+                       lambda d: d["joints"][articulation].pop("contour"),
+                       lambda d: d["joints"][articulation].pop("junction"),
+                       lambda d: d["junctions"][0].pop("share"),
+                       lambda d: d["junctions"][0].update(widening=1.5),
+                       lambda d: d["parameters"].pop("junction_share")):
+            bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(v.is_valid(bad))
+        # A skeleton/1 written before junctions and joint kinds stays valid (and the C++ reader
+        # reads it: tests/io).
+        old = load("necked-skeleton.json")
+        old.pop("junctions")
+        for key in ("junctions", "junction_splits", "junction_share", "junction_offset"):
+            old["parameters"].pop(key)
+        for j in old["joints"]:
+            for key in ("kind", "f", "arc", "contour", "closed", "junction"):
+                j.pop(key, None)
+        self.assertEqual([], [e.message for e in v.iter_errors(old)])
 
     def test_segmentations(self):
         for name in ("human-seg.json", "components-seg.json"):
