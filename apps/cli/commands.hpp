@@ -24,5 +24,6 @@ Runner add_segment_all_command(CLI::App& app, const Context& ctx);
 Runner add_eval_seg_command(CLI::App& app, const Context& ctx);
 Runner add_index_command(CLI::App& app, const Context& ctx);
 Runner add_eval_retrieval_command(CLI::App& app, const Context& ctx);
+Runner add_eval_landmarks_command(CLI::App& app, const Context& ctx);
 
 }  // namespace reebshape::cli

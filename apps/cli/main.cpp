@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
   add(cli::add_eval_seg_command, "eval-seg",
       "score segmentations with the Princeton benchmark metrics (Rand Index, GCE, LCE, Hamming, CD)");
   add(cli::add_eval_retrieval_command, "eval-retrieval", "Princeton retrieval scores of a distance matrix");
+  add(cli::add_eval_landmarks_command, "eval-landmarks",
+      "score the feature points (tips) and articulation contours against hand-placed landmarks");
   add(cli::add_index_command, "index", "the shape library: add, query, matrix, list, remove, info (SQLite)");
   add(cli::add_generate_command, "generate", "write a test surface with known topology");
 
