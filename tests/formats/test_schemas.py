@@ -88,8 +88,25 @@ class Outputs(unittest.TestCase):
         (w / "index-query-id.json").write_text(cli("index", "query", library, "human_man", "--json", "--partial"))
         (w / "index-query-mesh.json").write_text(cli("index", "query", library, w / "cylinder.off", "--json",
                                                      "--method", "hungarian", "--top", "0"))
+        # Landmarks on two generated meshes: shape 1 a Human (precision and articulation ratio
+        # defined), shape 2 a class without landmark kinds (nulls), 3.vts without a mesh.
+        meshes, marks = w / "lm-meshes", w / "lm-landmarks"
+        for d in (meshes, marks):
+            d.mkdir(exist_ok=True)
+        (meshes / "1.off").write_bytes((w / "necked.off").read_bytes())
+        (meshes / "2.off").write_bytes((w / "cylinder.off").read_bytes())
+        for stem, ids in (("1", (0, 5, 40, 7)), ("2", (3,))):
+            words = (meshes / f"{stem}.off").read_text().split()
+            points = [words[4 + 3 * v:7 + 3 * v] for v in ids]  # "OFF V F E", then x y z per vertex
+            (marks / f"{stem}.vts").write_text("".join(f"{v} {' '.join(p)}\n" for v, p in zip(ids, points)))
+        (marks / "3.vts").write_text("0\n")
+        (marks / "kinds.csv").write_text("class_index,class_name,landmark,kind,description\n1,Human,0,tip,a\n"
+                                         "1,Human,1,tip,b, with a comma\n1,Human,2,joint,c\n1,Human,3,joint,d\n")
+        (w / "lm-classes.csv").write_text("model_id,class\n1,Human\n2,Cup\n3,Human\n")
+        cli("eval-landmarks", "--meshes", meshes, "--landmarks", marks, "--classes", w / "lm-classes.csv",
+            "--json", w / "eval-landmarks.json")
         cls.schemas = {n: validator(n) for n in ("reebgraph-1", "skeleton-1", "segmentation-1", "eval-retrieval-1",
-                                                 "index-query-1")}
+                                                 "index-query-1", "eval-landmarks-1")}
 
     def check(self, schema, name):
         doc = load(name)
@@ -183,6 +200,25 @@ class Outputs(unittest.TestCase):
         for mutate in (lambda d: d["overall"].update(nn=1.5),
                        lambda d: d["per_query"][0].pop("dcg"),
                        lambda d: d.update(format="reebshape.eval-retrieval/2"),
+                       lambda d: d["classes"][0].update(colour=1)):
+            bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(v.is_valid(bad))
+
+    def test_eval_landmarks(self):
+        doc = self.check("eval-landmarks-1", "eval-landmarks.json")
+        self.assertEqual([x["id"] for x in doc["shapes"]], ["1", "2"])
+        self.assertEqual(doc["shapes_without_mesh"], 1)
+        self.assertEqual(doc["classes"][0]["class_articulations"], 13)  # Human, from the landmarks' README
+        self.assertTrue(doc["classes"][0]["precision_counts"])
+        self.assertIsNone(doc["classes"][1]["tip_recall"])  # Cup: no landmark kinds
+        self.assertEqual(doc["shapes"][0]["tips"][1]["description"], "b, with a comma")
+        v = self.schemas["eval-landmarks-1"]
+        for mutate in (lambda d: d["overall"]["micro"].update(tip_recall=1.5),
+                       lambda d: d["shapes"][0]["joints"][0].pop("found"),
+                       lambda d: d["shapes"][0]["joints"][0].update(nearest_kind="node"),
+                       lambda d: d.update(format="reebshape.eval-landmarks/2"),
+                       lambda d: d["classes"][0].pop("class"),
                        lambda d: d["classes"][0].update(colour=1)):
             bad = copy.deepcopy(doc)
             mutate(bad)
