@@ -9,7 +9,7 @@ the same results: mesh -> field f -> Reeb graph -> enhanced skeleton -> segmenta
 ((6890, 3), dtype('uint32'))
 >>> f = rs.compute_field(m, "features")             # f.values, f.feature_points
 >>> g = rs.reeb_graph(m, f, simplify=0.02)          # g.nodes, g.arcs, g.loops, g.vertex_arc
->>> s = rs.skeleton(m)                              # s.constrictions, s.joints, s.bones
+>>> s = rs.skeleton(m)                              # s.constrictions, s.junctions, s.joints, s.bones
 >>> seg = rs.segment(m)                             # seg.labels (per triangle), seg.levels
 >>> png = rs.render(m, view="iso", face_labels=seg) # PNG bytes
 
@@ -48,6 +48,7 @@ from ._reebshape import (  # noqa: F401  (the public names)
     GraphNode,
     InputError,
     Joint,
+    Junction,
     JunctionCut,
     Library,
     Match,
@@ -166,9 +167,10 @@ _document(reeb_graph, "graph",
 _document(skeleton, "skeleton",
           "The enhanced topological skeleton E(f, g) (Tierny et al. 2008; as `reebshape skeleton`):\n"
           "the Reeb graph of f (simplified by default, as the CLI), contours sampled along every arc\n"
-          "with their measures g, the constrictions, and the deformation skeleton (joints, bones).",
-          "Skeleton\n    .nodes, .arcs (contour samples, measures, polylines), .constrictions, .joints,\n"
-          "    .bones, .graph, .field, .to_json() (reebshape.skeleton/1).")
+          "with their measures g, the constrictions, the limb junctions, and the deformation skeleton\n"
+          "(joints, bones).",
+          "Skeleton\n    .nodes, .arcs (contour samples, measures, polylines), .constrictions, .junctions,\n"
+          "    .joints, .bones, .graph, .field, .to_json() (reebshape.skeleton/1).")
 _document(segment, "segmentation",
           "The topology-driven hierarchical segmentation (as `reebshape segment`): core, limbs,\n"
           "parts between topological transitions, parts between constrictions and creases.",

@@ -391,6 +391,23 @@ const std::vector<OptionDef>& option_table() {
         "perimeter_tolerance", Group::skeleton,
         "a constriction's perimeter is within this fraction of a local perimeter minimum",
         [](auto& p) -> auto& { return p.skeleton.constrictions.perimeter_tolerance; }));
+    t.push_back(member(
+        "junctions", Group::skeleton,
+        "the skeleton's limb junctions: joints where a limb meets the body without narrowing (False: none)",
+        [](auto& p) -> auto& { return p.skeleton.junctions.enabled; }));
+    t.push_back(member(
+        "junction_splits", Group::skeleton,
+        "junctions also on the branches above split saddles (limbs hanging above a split, e.g. for a "
+        "height field)",
+        [](auto& p) -> auto& { return p.skeleton.junctions.splits; }));
+    t.push_back(member(
+        "junction_share", Group::skeleton,
+        "a limb carries at most this share of its saddle's branches' girth",
+        [](auto& p) -> auto& { return p.skeleton.junctions.max_share; }));
+    t.push_back(member(
+        "junction_offset", Group::skeleton,
+        "a junction's distance from its saddle, in contour radii (P/2pi) along the arc",
+        [](auto& p) -> auto& { return p.skeleton.junctions.offset; }));
     // Segmentation (SegmentationParams): the options of `reebshape segment`.
     t.push_back(member(
         "merge_area", Group::segment,
@@ -873,14 +890,43 @@ CLI's message ("FILE:LINE: what" or "FILE: byte N: what") on malformed input.)do
           [](py::object self) { return points_view(self.cast<const Constriction&>().contour, self); },
           "(k, 3) view of its contour on the surface")
       .def_readonly("closed", &Constriction::closed, "whether the contour is a cycle");
-  py::class_<Joint>(m, "Joint", "A joint of the deformation skeleton: a Reeb node or a constriction.")
+  py::class_<Junction>(m, "Junction",
+                       "A limb junction: where a limb meets the body, its contour next to the saddle.")
+      .def_readonly("arc", &Junction::arc, "the arc (the limb's) it lies on")
+      .def_readonly("sample", &Junction::sample, "its contour sample on the arc")
+      .def_readonly("node", &Junction::node, "the saddle where the limb joins")
+      .def_readonly("f", &Junction::f, "its level")
+      .def_readonly("perimeter", &Junction::perimeter, "the contour's length")
+      .def_readonly("share", &Junction::share, "the limb's share of its saddle's branches' girth")
+      .def_property_readonly(
+          "centroid", [](const Junction& k) { return vec3_tuple(k.centroid); },
+          "the contour's centre (x, y, z)")
+      .def_property_readonly(
+          "contour", [](py::object self) { return points_view(self.cast<const Junction&>().contour, self); },
+          "(k, 3) view of its contour on the surface")
+      .def_readonly("closed", &Junction::closed, "whether the contour is a cycle");
+  py::class_<Joint>(m, "Joint",
+                    "A joint of the deformation skeleton: a Reeb node, a constriction or a junction.")
+      .def_property_readonly(
+          "kind", [](const Joint& j) { return std::string(joint_kind_name(j.kind)); },
+          "node, root (the node of highest f of its graph component), constriction or junction")
       .def_property_readonly(
           "position", [](const Joint& j) { return vec3_tuple(j.position); }, "(x, y, z)")
+      .def_readonly("f", &Joint::f, "the node's value, or the contour's level")
       .def_property_readonly(
           "node", [](const Joint& j) { return id_or_none(j.node); }, "the node id, or None")
       .def_property_readonly(
           "constriction", [](const Joint& j) { return id_or_none(j.constriction); },
-          "the constriction id, or None");
+          "the constriction id, or None")
+      .def_property_readonly(
+          "junction", [](const Joint& j) { return id_or_none(j.junction); }, "the junction id, or None")
+      .def_property_readonly(
+          "arc", [](const Joint& j) { return id_or_none(j.arc); },
+          "the arc a constriction or junction joint cuts, or None")
+      .def_property_readonly(
+          "contour", [](py::object self) { return points_view(self.cast<const Joint&>().contour, self); },
+          "(k, 3) view of the contour of a constriction or junction joint ((0, 3) for a node)")
+      .def_readonly("closed", &Joint::closed, "whether the contour is a cycle");
   py::class_<Bone>(m, "Bone", "A bone: the part of an arc between two consecutive joints.")
       .def_readonly("from_", &Bone::from, "the joint at lower f")
       .def_readonly("to", &Bone::to, "the joint at higher f")
@@ -1075,11 +1121,18 @@ CLI's message ("FILE:LINE: what" or "FILE: byte N: what") on malformed input.)do
           },
           "Constriction list")
       .def_property_readonly(
+          "junctions",
+          [skeleton_of](const SkeletonHandle& s) -> const std::vector<Junction>& {
+            return skeleton_of(s).junctions;
+          },
+          "Junction list: where limbs meet the body")
+      .def_property_readonly(
           "joints",
           [skeleton_of](const SkeletonHandle& s) -> const std::vector<Joint>& {
             return skeleton_of(s).joints;
           },
-          "the nodes first (joint i = node i), then the constrictions")
+          "Joint list: the nodes first (joint i = node i), then the constrictions and junctions, arc by "
+          "arc in increasing f")
       .def_property_readonly(
           "bones",
           [skeleton_of](const SkeletonHandle& s) -> const std::vector<Bone>& { return skeleton_of(s).bones; },
@@ -1109,9 +1162,10 @@ CLI's message ("FILE:LINE: what" or "FILE: byte N: what") on malformed input.)do
           "the reebshape.skeleton/1 document, as `reebshape skeleton -o` writes it")
       .def("__repr__", [skeleton_of](const SkeletonHandle& s) {
         const EnhancedSkeleton& k = skeleton_of(s);
-        return fmt::format("<reebshape.Skeleton {} nodes, {} arcs, {} constrictions, {} joints, {} bones>",
-                           k.nodes.size(), k.arcs.size(), k.constrictions.size(), k.joints.size(),
-                           k.bones.size());
+        return fmt::format(
+            "<reebshape.Skeleton {} nodes, {} arcs, {} constrictions, {} junctions, {} joints, {} bones>",
+            k.nodes.size(), k.arcs.size(), k.constrictions.size(), k.junctions.size(), k.joints.size(),
+            k.bones.size());
       });
 
   const auto segmentation_of = [](const SegmentationHandle& s) -> const Segmentation& {

@@ -370,7 +370,10 @@ def test_skeleton_equals_the_cli(human_skeleton, human_cli):
     s, doc = human_skeleton, human_cli["skeleton"]
     assert without_seconds(json.loads(s.to_json())) == without_seconds(doc)
     assert len(s.constrictions) == len(doc["constrictions"]) > 0
+    assert len(s.junctions) == len(doc["junctions"]) > 0  # where the limbs join the body
     assert len(s.joints) == len(doc["joints"]) and len(s.bones) == len(doc["bones"])
+    assert [j.kind for j in s.joints] == [d["kind"] for d in doc["joints"]]
+    assert len(s.joints) == len(s.nodes) + len(s.constrictions) + len(s.junctions)
     assert len(s.nodes) == len(doc["nodes"]) and len(s.arcs) == len(doc["arcs"])
     assert s.measure == doc["measure"] == "curvature"
     # --vertex-arcs: per vertex its arc, -1 for a node.
@@ -388,9 +391,19 @@ def test_skeleton_records(human_skeleton, human_cli):
                                                                           d["perimeter"], d["closed"])
         assert list(k.centroid) == d["centroid"]
         assert np.array_equal(k.contour, d["contour"]) and not k.contour.flags.owndata
+    for k, d in zip(s.junctions, doc["junctions"]):
+        assert (k.arc, k.node, k.f, k.perimeter, k.share, k.closed) == (d["arc"], d["node"], d["f"], d["perimeter"],
+                                                                        d["share"], d["closed"])
+        assert list(k.centroid) == d["centroid"] and k.sample < len(s.arcs[k.arc].samples)
+        assert np.array_equal(k.contour, d["contour"]) and not k.contour.flags.owndata
     for j, d in zip(s.joints, doc["joints"]):
-        assert list(j.position) == d["position"]
+        assert list(j.position) == d["position"] and (j.kind, j.f) == (d["kind"], d["f"])
         assert j.node == d.get("node") and j.constriction == d.get("constriction")
+        assert j.junction == d.get("junction") and j.arc == d.get("arc")
+        if j.kind in ("constriction", "junction"):
+            assert np.array_equal(j.contour, d["contour"]) and j.closed == d["closed"] and len(j.contour) > 0
+        else:
+            assert j.contour.shape == (0, 3) and j.node is not None
     for b, d in zip(s.bones, doc["bones"]):
         assert (b.from_, b.to, b.arc) == (d["from"], d["to"], d["arc"])
         assert np.array_equal(b.polyline, d["polyline"])
@@ -416,6 +429,23 @@ def test_skeleton_options(human):
     assert all(len(a.samples) <= 6 for a in s.arcs)
     exact = rs.skeleton(human, simplify=0)
     assert "simplification" not in json.loads(exact.to_json())
+    none = rs.skeleton(human, junctions=False)
+    doc = json.loads(none.to_json())
+    assert none.junctions == [] and doc["junctions"] == [] and doc["parameters"]["junctions"] is False
+    assert "junction" not in {j.kind for j in none.joints}
+    wide = json.loads(rs.skeleton(human, junction_share=0.9, junction_offset=1.0, junction_splits=True).to_json())
+    assert (wide["parameters"]["junction_share"], wide["parameters"]["junction_offset"]) == (0.9, 1.0)
+    assert wide["parameters"]["junction_splits"] is True
+    with pytest.raises(TypeError, match="junctions: expected a bool"):
+        rs.skeleton(human, junctions=1)
+
+
+def test_junction_defaults_are_the_clis(human_cli):
+    sig = inspect.signature(rs.skeleton).parameters
+    written = human_cli["skeleton"]["parameters"]
+    for key in ("junctions", "junction_splits", "junction_share", "junction_offset"):
+        assert sig[key].default == written[key], key
+    assert sig["junctions"].default is True and "junction_share : default" in rs.skeleton.__doc__
 
 
 # --- segmentation ----------------------------------------------------------------------------
