@@ -215,8 +215,13 @@ void check_result(const Mesh& mesh, const PipelineResult& r, const PipelineParam
         if (!is_finite(p)) fuzz::bug("non-finite arc polyline");
     for (const Constriction& c : sk.constrictions)
       if (!is_finite(c.centroid)) fuzz::bug("non-finite constriction centroid");
-    if (sk.joints.size() != sk.nodes.size() + sk.constrictions.size())
-      fuzz::bug("joints: nodes + constrictions");
+    for (const Junction& j : sk.junctions)
+      if (!is_finite(j.centroid)) fuzz::bug("non-finite junction centroid");
+    if (sk.joints.size() != sk.nodes.size() + sk.constrictions.size() + sk.junctions.size())
+      fuzz::bug("joints: nodes + constrictions + junctions");
+    for (const Joint& j : sk.joints)
+      if ((j.arc != kInvalid) == j.contour.empty())
+        fuzz::bug("a joint's arc without its contour, or the reverse");
   }
   const Segmentation& s = *r.segmentation;
   if (s.levels.empty()) fuzz::bug("no segmentation level");

@@ -1,7 +1,8 @@
 // The enhanced skeleton over the 200 SHREC 2007 meshes of ../shared/data/research/shapes-dev.tar.xz
 // with the default parameters of `reebshape skeleton` (feature field, persistence 0.02): it never
 // fails, keeps the loops (= genus), its constrictions lie on their arcs with closed or open
-// contours, joints and bones are counted right, the embedding stays inside the closed shapes, and
+// contours, joints (nodes, constrictions, junctions) and bones keep their invariants
+// (support/skeleton_checks.hpp), the embedding stays inside the closed shapes, and
 // the articulated classes (humans, four-legged animals, armadillos, ants) get constrictions.
 // Skips when the data set is absent, and under AddressSanitizer (where it only costs time).
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@
 #include "reebshape/mesh/analysis.hpp"
 #include "reebshape/skeleton/skeleton.hpp"
 #include "shapes_dev.hpp"
+#include "support/skeleton_checks.hpp"
 
 namespace {
 
@@ -73,9 +75,8 @@ TEST(ShapesDevSkeleton, DefaultsOnEveryShape) {
         if (rep.genus && simple.graph.loop_count() != *rep.genus)
           local.push_back(name + ": loops " + std::to_string(simple.graph.loop_count()) + ", genus " +
                           std::to_string(*rep.genus));
-        if (sk.joints.size() != sk.nodes.size() + sk.constrictions.size() ||
-            sk.bones.size() != sk.arcs.size() + sk.constrictions.size())
-          local.push_back(name + ": joints or bones miscounted");
+        if (const std::string e = reebshape::testing::skeleton_joint_error(sk); !e.empty())
+          local.push_back(name + ": " + e);
         for (const Constriction& c : sk.constrictions) {
           const SkeletonArc& arc = sk.arcs[c.arc];
           if (!(sk.nodes[arc.from].value < c.f && c.f < sk.nodes[arc.to].value) || !(c.perimeter > 0) ||

@@ -108,7 +108,14 @@ Outputs run_pipeline_on(const Mesh& mesh) {
     s.add(c.arc), s.add(c.sample), s.add(c.f), s.add(c.g), s.add(c.prominence), s.add(c.perimeter);
     s.add(c.centroid), s.add(c.contour), s.add(c.closed);
   }
-  for (const Joint& j : sk.joints) s.add(j.position), s.add(j.node), s.add(j.constriction);
+  for (const Junction& j : sk.junctions) {
+    s.add(j.arc), s.add(j.sample), s.add(j.node), s.add(j.f), s.add(j.perimeter), s.add(j.share);
+    s.add(j.centroid), s.add(j.contour), s.add(j.closed);
+  }
+  for (const Joint& j : sk.joints) {
+    s.add(j.position), s.add(j.kind), s.add(j.node), s.add(j.constriction), s.add(j.junction), s.add(j.arc);
+    s.add(j.f), s.add(j.contour), s.add(j.closed);
+  }
   for (const Bone& bone : sk.bones) s.add(bone.from), s.add(bone.to), s.add(bone.arc), s.add(bone.polyline);
   out.skeleton = s.str();
 
@@ -145,7 +152,8 @@ const Mesh& hand() {
 TEST(Determinism, PipelineIsTheSameAtOneTwoAndFourThreads) {
   const Mesh& mesh = hand();
   const Outputs reference = with_threads(1, [&] { return run_pipeline_on(mesh); });
-  // The run exercises what it should: a branched skeleton with constrictions, several segments.
+  // The run exercises what it should: a branched skeleton with constrictions and junctions, several
+  // segments.
   ASSERT_GT(reference.skeleton.size(), 100000u);
   for (int repeat = 0; repeat < 3; ++repeat)
     expect_same(reference, with_threads(2, [&] { return run_pipeline_on(mesh); }),
@@ -165,6 +173,7 @@ TEST(Determinism, PipelineExercisesEveryStage) {
   const Segmentation seg = segment_mesh(mesh, topology, field, graph, &simplified, sk);
   EXPECT_GE(simplified.graph.arcs.size(), 9u);  // a palm and five digits
   EXPECT_GE(sk.constrictions.size(), 5u);
+  EXPECT_GE(sk.junctions.size(), 1u);  // digits joining the palm: their joints are compared too
   EXPECT_GE(seg.levels[3].segments.size(), 6u);
   EXPECT_GT(seg.crease_patches, 1u);
 }

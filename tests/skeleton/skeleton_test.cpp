@@ -13,6 +13,7 @@
 #include "reebshape/eval/part_shapes.hpp"
 #include "reebshape/mesh/generators.hpp"
 #include "reebshape/skeleton/skeleton.hpp"
+#include "support/skeleton_checks.hpp"
 
 namespace reebshape {
 namespace {
@@ -31,6 +32,7 @@ Result skeleton_of(const Mesh& mesh, const ScalarField& field, double persistenc
   if (persistence > 0) r.simplified = simplify_reeb_graph(r.graph, field, {.persistence = persistence});
   r.skeleton = compute_enhanced_skeleton(mesh, topology, field, r.graph,
                                          r.simplified ? &*r.simplified : nullptr, params);
+  EXPECT_EQ(testing::skeleton_joint_error(r.skeleton), "");  // every skeleton here
   return r;
 }
 
@@ -69,9 +71,9 @@ TEST(Skeleton, NeckedCapsuleHasOneConstrictionAtTheNeck) {
       EXPECT_NEAR(c.perimeter, 2 * std::numbers::pi * kRadius * 0.7, 0.05 * 2 * std::numbers::pi * kRadius);
       EXPECT_TRUE(c.closed);
       EXPECT_LT(c.g, 0);
-      // Joints: the nodes and the constriction; bones: the arc cut in two.
-      EXPECT_EQ(r.skeleton.joints.size(), r.skeleton.nodes.size() + 1);
-      EXPECT_EQ(r.skeleton.bones.size(), r.skeleton.arcs.size() + 1);
+      // Joints: the nodes, the constriction and any junctions; bones: the arcs cut at them.
+      EXPECT_EQ(r.skeleton.joints.size(), r.skeleton.nodes.size() + 1 + r.skeleton.junctions.size());
+      EXPECT_EQ(r.skeleton.bones.size(), r.skeleton.arcs.size() + 1 + r.skeleton.junctions.size());
     }
   }
 }
