@@ -266,8 +266,13 @@ TEST(JsonReaders, SkeletonOfNeckedCapsule) {
 }
 
 TEST(JsonReaders, SkeletonJunctionsAndJointKinds) {
-  // A genus-2 surface along a tilted height: each hole's two branches meet at a join saddle.
-  const Computed r = run(make_genus_surface(2, 12), height({0.3, 0.2, 1}), Stage::skeleton);
+  // A genus-2 surface along a tilted height, junctions looked for on every branch of its saddles
+  // (a format test: not how many the defaults find, but that whatever is found comes back).
+  Computed r{make_genus_surface(2, 12), {}, {}};
+  r.params.field = height({0.3, 0.2, 1});
+  r.params.simplify.persistence = 0;
+  r.params.skeleton.junctions = {.enabled = true, .splits = true, .max_share = 1, .offset = 0};
+  r.result = run_pipeline(r.mesh, r.params, Stage::skeleton);
   const EnhancedSkeleton& sk = *r.result.skeleton;
   ASSERT_GE(sk.junctions.size(), 1u);
   const std::string text = json_text(skeleton_document(r.mesh, source("g2.off"), r.params, r.result));
