@@ -48,47 +48,47 @@ std::vector<ProfileMinimum> find_constrictions(const ArcProfile& profile, const 
     if (params.negative_only && !(g[i] < 0)) continue;
     const double t = (profile.f[i] - profile.lo) / range;
     if (t < params.end_margin || t > 1 - params.end_margin) continue;
-    // Prominence: the highest g on each side before a lower value (or the end), taken as the
-    // lower of the two (topographic) or, where g keeps falling on one side (a joint on the slope
-    // toward a foot or a hand), as the depth below the line joining the two peaks.
+    // Prominence: the highest g on each side before a lower value, within `neck_window` contour
+    // radii (a dip at the contour's scale: on a cylinder g is flat there, whatever the caps do),
+    // taken as the lower of the two (topographic) or, where g keeps falling on one side (a joint
+    // on the slope toward a foot or a hand), as the depth below the line joining the two peaks.
+    const double window = params.neck_window * radius(i);
     std::size_t left = i, right = i;
-    for (std::size_t j = i; j-- > 0 && g[j] >= g[i];)
+    for (std::size_t j = i; j-- > 0 && g[j] >= g[i] && s[i] - s[j] <= window;)
       if (g[j] > g[left]) left = j;
-    for (std::size_t j = i + 1; j < n && g[j] >= g[i]; ++j)
+    for (std::size_t j = i + 1; j < n && g[j] >= g[i] && s[j] - s[i] <= window; ++j)
       if (g[j] > g[right]) right = j;
-    double prominence = std::min(g[left], g[right]) - g[i];
+    double rise = std::min(g[left], g[right]) - g[i];
+    double prominence = rise;
     if (left != i && right != i && s[right] > s[left]) {
       const double t = (s[i] - s[left]) / (s[right] - s[left]);
       prominence = std::max(prominence, (1 - t) * g[left] + t * g[right] - g[i]);
     }
-    if (!params.negative_only) prominence /= std::max(std::abs(g[i]), 1e-300);
-    if (prominence < params.min_prominence) continue;
-    // The girth supports a minimum of g, it does not veto it (elbows and knees bend at nearly
-    // constant girth), except on a taper: a tentacle narrowing steadily through the minimum, which
-    // must then be `taper_prominence` deep. From the narrowest contour near the minimum (downhill
-    // in P, at most half the window away: the two minima can be a few samples apart), each side
-    // within the window either rises by the factor (1 + rise), falls by it, or neither.
-    const double window = params.neck_window * radius(i);
-    std::size_t narrow = i;
-    for (;;) {
-      std::size_t next = narrow;
-      if (narrow > 0 && p[narrow - 1] < p[next]) next = narrow - 1;
-      if (narrow + 1 < n && p[narrow + 1] < p[next]) next = narrow + 1;
-      if (next == narrow || std::abs(s[next] - s[i]) > 0.5 * window) break;
-      narrow = next;
+    if (!params.negative_only) {
+      rise /= std::max(std::abs(g[i]), 1e-300);
+      prominence /= std::max(std::abs(g[i]), 1e-300);
     }
-    const double up = (1 + params.girth_rise) * p[narrow], down = p[narrow] / (1 + params.girth_rise);
+    // A dip on both sides at all (`min_rise`): on a flat profile that turns up (a cylinder into
+    // its cap) the line to the far peak alone would make a minimum of the flat part's noise.
+    if (rise < params.min_rise || prominence < params.min_prominence) continue;
+    // The girth supports a minimum of g, it does not veto it (elbows and knees bend at nearly
+    // constant girth). Each side within the window either rises to (1 + rise) times the minimum's
+    // perimeter first, falls to 1/(1 + rise) of it first, or neither (a perimeter minimum a sample
+    // or two away falls by less). Falling on both sides is a bulge (rejected); falling on one (a
+    // tentacle's taper, a tube closing into its cap) asks `taper_prominence`.
+    const double up = (1 + params.girth_rise) * p[i], down = p[i] / (1 + params.girth_rise);
     const auto side = [&](int step) {  // +1: rises first, -1: falls first, 0: neither in the window
-      for (auto j = static_cast<std::ptrdiff_t>(narrow) + step;
-           j >= 0 && j < static_cast<std::ptrdiff_t>(n) && std::abs(s[j] - s[narrow]) <= window; j += step) {
+      for (auto j = static_cast<std::ptrdiff_t>(i) + step;
+           j >= 0 && j < static_cast<std::ptrdiff_t>(n) && std::abs(s[j] - s[i]) <= window; j += step) {
         if (p[j] >= up) return 1;
         if (p[j] <= down) return -1;
       }
       return 0;
     };
     const int before = side(-1), after = side(1);
-    const bool taper = before * after == -1;
-    if (taper && prominence < params.taper_prominence) continue;
+    if (before == -1 && after == -1) continue;  // the widest contour around: a bulge, not a neck
+    // Thinning away on one side (a taper, or a tube closing into its cap): the dip must be deep.
+    if ((before == -1 || after == -1) && prominence < params.taper_prominence) continue;
     candidates.push_back({static_cast<std::uint32_t>(i), g[i], prominence});
   }
   // Non-maximum suppression, deepest first.

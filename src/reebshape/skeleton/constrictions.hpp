@@ -36,15 +36,18 @@ struct ConstrictionParams {
   /// below the minimum (or the arc's end); or, if larger, its depth below the line joining those
   /// two peaks (a joint on a slope of g, e.g. a knee above a foot whose contours are more negative).
   double min_prominence = 0.005;
+  /// Smallest rise of g on the lower side of the minimum (the topographic prominence), in g's
+  /// units (relative to the minimum for perimeter and area).
+  double min_rise = 0.002;
   /// Minima in the first or last `end_margin` of the arc's f-range are dropped: contours next to a
   /// node are shaped by the junction, not by the limb.
   double end_margin = 0.05;
-  /// The girth supports a minimum of g and never vetoes it, except on a taper: from the narrowest
-  /// contour next to the minimum (downhill in perimeter, at most half the window away), the
-  /// smoothed perimeter reaches (1 + girth_rise) times its own on one side and falls to 1/(1 +
-  /// girth_rise) of it on the other within `neck_window` contour radii (a tentacle narrowing
-  /// steadily). A minimum on a taper needs `taper_prominence`. `perimeter_tolerance` is kept for
-  /// the format (reebshape.skeleton/1 writes it) and no longer used.
+  /// The girth supports a minimum of g rather than vetoing it: from the narrowest contour next to
+  /// the minimum (downhill in perimeter, at most half the window away), each side within
+  /// `neck_window` contour radii either rises to (1 + girth_rise) times its perimeter, falls to
+  /// 1/(1 + girth_rise) of it, or neither. Falling on both sides (a bulge) rejects the minimum;
+  /// falling on one (a tentacle's taper, a tube closing into its cap) asks `taper_prominence`.
+  /// `perimeter_tolerance` is kept for the format (reebshape.skeleton/1 writes it), unused.
   double neck_window = 3.0;
   double girth_rise = 0.025;
   double perimeter_tolerance = 0.1;
