@@ -1,6 +1,6 @@
 # libFuzzer targets (configure with -DREEBSHAPE_FUZZ=ON and clang; see run.sh). The top level
 # compiles everything with -fsanitize=fuzzer-no-link,address,undefined; the targets link libFuzzer.
-foreach(target IN ITEMS off obj ply stl elements roundtrip)
+foreach(target IN ITEMS off obj ply stl elements landmarks roundtrip)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_compile_options(fuzz_${target} PRIVATE ${REEBSHAPE_WARNINGS})
   target_link_libraries(fuzz_${target} PRIVATE reebshape::io)

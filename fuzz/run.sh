@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang-14 into BUILD_DIR and runs each for SECONDS (default 30):
-# the mesh readers, `pipeline` (small degenerate meshes through field -> Reeb graph -> skeleton ->
-# segmentation; seeds written by fuzz/make_pipeline_corpus.py) and `signature_blob` (the shape
+# the mesh readers, the element and landmark files, `pipeline` (small degenerate meshes through
+# field -> Reeb graph -> skeleton -> segmentation; seeds written by fuzz/make_pipeline_corpus.py) and `signature_blob` (the shape
 # library's blob decoders).
 # Usage: fuzz/run.sh BUILD_DIR [SECONDS] [TARGET...]
 # Seeds come from fuzz/corpus/<target>/ (read-only), dictionaries from fuzz/dict/<target>.dict; new
@@ -17,7 +17,7 @@ build=$(realpath -m "$1")
 seconds=${2:-30}
 shift $(( $# >= 2 ? 2 : 1 ))
 targets=("$@")
-if [[ ${#targets[@]} -eq 0 ]]; then targets=(off obj ply stl elements roundtrip pipeline signature_blob); fi
+if [[ ${#targets[@]} -eq 0 ]]; then targets=(off obj ply stl elements landmarks roundtrip pipeline signature_blob); fi
 src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 CC=clang-14 CXX=clang++-14 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -324,7 +324,7 @@ Runner add_eval_landmarks_command(CLI::App& app, const Context& ctx) {
     });
     progress.finish();
     for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);  // the first failure in id order
+      if (e) std::rethrow_exception(e);  // the first in id order of those that ran
     const double seconds = clock.seconds();
 
     std::vector<ShapeLandmarkScore> scores;

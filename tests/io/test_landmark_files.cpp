@@ -102,7 +102,11 @@ TEST(KindsCsv, RefusesMalformedRows) {
   expect_input_error([&] { parse_landmark_kinds(header + "1,,3,tip,x\n", "k.csv"); },
                      {"k.csv:2:", "empty class_name"});
   expect_input_error([&] { parse_landmark_kinds(header + "1,Human,3,tip,x\n1,Human,3,joint,y\n", "k.csv"); },
-                     {"k.csv:3:", "landmark 3 of class Human is already listed on line 2"});
+                     {"k.csv:3:", "landmark 3 of class 'Human' is already listed on line 2"});
+  // A control byte in a cell is escaped in the message (one line).
+  expect_input_error(
+      [&] { parse_landmark_kinds(header + "1,Hu\rman,3,tip,x\n1,Hu\rman,3,joint,y\n", "k.csv"); },
+      {"k.csv:3:", "already listed"});
 }
 
 }  // namespace

@@ -179,7 +179,7 @@ std::vector<LandmarkKindRow> parse_landmark_kinds(std::string_view text, const s
     if (!inserted)
       throw_at_line(name, row.line,
                     fmt::format("landmark {} of class {} is already listed on line {}", k.landmark,
-                                k.class_name, it->second));
+                                quote(k.class_name), it->second));
     out.push_back(std::move(k));
   }
   return out;
