@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang-14 into BUILD_DIR and runs each for SECONDS (default 30):
 # the mesh readers, the element and landmark files, `pipeline` (small degenerate meshes through
-# field -> Reeb graph -> skeleton -> segmentation; seeds written by fuzz/make_pipeline_corpus.py) and `signature_blob` (the shape
-# library's blob decoders).
+# field -> Reeb graph -> skeleton -> segmentation; seeds written by fuzz/make_pipeline_corpus.py)
+# and `signature_blob` (the shape library's blob decoders).
 # Usage: fuzz/run.sh BUILD_DIR [SECONDS] [TARGET...]
 # Seeds come from fuzz/corpus/<target>/ (read-only), dictionaries from fuzz/dict/<target>.dict; new
 # inputs go to BUILD_DIR/fuzz-corpus/<target>/, crashes to BUILD_DIR/fuzz-artifacts/, logs to
