@@ -182,6 +182,49 @@ class Outputs(unittest.TestCase):
                 j.pop(key, None)
         self.assertEqual([], [e.message for e in v.iter_errors(old)])
 
+    def test_constriction_keys(self):
+        """min_rise, taper_prominence, fine_curvature_radius, the constrictions' fine and the
+        features field's refine: always written now, optional in the schemas for older documents."""
+        new = {"min_rise", "taper_prominence", "fine_curvature_radius"}
+        for name in ("human-skeleton.json", "necked-skeleton.json", "components-skeleton.json"):
+            with self.subTest(name):
+                doc = load(name)
+                self.assertLessEqual(new, set(doc["parameters"]))
+                self.assertTrue(all(isinstance(k["fine"], bool) for k in doc["constrictions"]))
+        for name in ("human-seg.json", "components-seg.json"):
+            with self.subTest(name):
+                self.assertLessEqual(new, set(load(name)["skeleton"]))
+        for name in ("human-reeb.json", "human-skeleton.json", "human-seg.json", "necked-skeleton.json"):
+            with self.subTest(name):
+                self.assertIs(load(name)["field"]["parameters"]["refine"], True)
+        self.assertNotIn("refine", load("components-skeleton.json")["field"]["parameters"])  # a height field
+        v = self.schemas["skeleton-1"]
+        doc = load("necked-skeleton.json")
+        self.assertTrue(doc["constrictions"])
+        for mutate in (lambda d: d["parameters"].pop("min_rise"),
+                       lambda d: d["parameters"].pop("fine_curvature_radius"),
+                       lambda d: d["parameters"].update(taper_prominence="high"),
+                       lambda d: d["constrictions"][0].update(fine=1),
+                       lambda d: d["field"]["parameters"].update(refine="yes")):
+            bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(v.is_valid(bad))
+        old = copy.deepcopy(doc)
+        for key in new:
+            old["parameters"].pop(key)
+        for k in old["constrictions"]:
+            k.pop("fine")
+        old["field"]["parameters"].pop("refine")
+        self.assertEqual([], [e.message for e in v.iter_errors(old)])
+        seg = load("human-seg.json")
+        for key in new:
+            seg["skeleton"].pop(key)
+        seg["field"]["parameters"].pop("refine")
+        self.assertEqual([], [e.message for e in self.schemas["segmentation-1"].iter_errors(seg)])
+        bad = load("human-seg.json")
+        bad["skeleton"].pop("taper_prominence")
+        self.assertFalse(self.schemas["segmentation-1"].is_valid(bad))
+
     def test_segmentations(self):
         for name in ("human-seg.json", "components-seg.json"):
             with self.subTest(name):

@@ -150,6 +150,13 @@ TEST(JsonReaders, ReebGraphSimplifiedFeaturesField) {
   EXPECT_EQ(d.field.name, "features");
   ASSERT_TRUE(d.field.feature_points);
   EXPECT_EQ(*d.field.feature_points, r.result.field.feature_vertices);
+  const FeaturePointParams& fp = r.params.field.features;
+  EXPECT_EQ(d.field.parameters, json({{"neighbourhood", fp.neighbourhood},
+                                      {"tolerance", fp.tolerance},
+                                      {"merge", fp.merge_radius},
+                                      {"refine", fp.refine},
+                                      {"time_step", r.params.field.heat.time_step_factor},
+                                      {"intrinsic_delaunay", r.params.field.heat.intrinsic_delaunay}}));
   EXPECT_EQ(d.loops, 0);
 }
 
@@ -291,6 +298,49 @@ TEST(JsonReaders, SkeletonJunctionsAndJointKinds) {
   EXPECT_EQ(d.parameters.junctions.splits, r.params.skeleton.junctions.splits);
 }
 
+TEST(JsonReaders, SkeletonConstrictionParametersAndFineScale) {
+  // Every constriction parameter at a value of its own, the second curvature scale on, and a
+  // constriction marked fine (a format test: whether the capsule has one at that scale is not).
+  Computed r{make_necked_capsule(0.5, 6, 2.4, 0.3, 0.4, 60, 20), {}, {}};
+  r.params.simplify.persistence = 0.02;
+  SkeletonParams& p = r.params.skeleton;
+  p.constrictions.min_rise = 0.0015;
+  p.constrictions.taper_prominence = 0.07;
+  p.constrictions.perimeter_tolerance = 0.3;
+  p.fine_curvature_radius = 0.5;
+  r.result = run_pipeline(r.mesh, r.params, Stage::skeleton);
+  ASSERT_GE(r.result.skeleton->constrictions.size(), 1u);
+  r.result.skeleton->constrictions.back().fine = true;
+  const std::string text = json_text(skeleton_document(r.mesh, source("capsule.off"), r.params, r.result));
+  const SkeletonDocument d = parse_skeleton_document(text, "s.json");
+  EXPECT_EQ(json_text(to_json(d)), text);
+  EXPECT_EQ(d.parameters.constrictions.min_rise, 0.0015);
+  EXPECT_EQ(d.parameters.constrictions.taper_prominence, 0.07);
+  EXPECT_EQ(d.parameters.constrictions.perimeter_tolerance, 0.3);
+  EXPECT_EQ(d.parameters.fine_curvature_radius, 0.5);
+  const auto& sk = r.result.skeleton->constrictions;
+  ASSERT_EQ(d.constrictions.size(), sk.size());
+  for (std::size_t c = 0; c < sk.size(); ++c) EXPECT_EQ(d.constrictions[c].fine, sk[c].fine) << c;
+  EXPECT_TRUE(d.constrictions.back().fine);
+
+  // The segmentation document's skeleton parameters likewise.
+  r.result = run_pipeline(r.mesh, r.params, Stage::segmentation);
+  const SegmentationDocument s = segmentation_document_from_json(
+      segmentation_document(r.mesh, source("capsule.off"), r.params, r.result), "h.json");
+  EXPECT_EQ(s.skeleton.constrictions.min_rise, 0.0015);
+  EXPECT_EQ(s.skeleton.constrictions.taper_prominence, 0.07);
+  EXPECT_EQ(s.skeleton.fine_curvature_radius, 0.5);
+}
+
+/// `doc` as a skeleton/1 writer before min_rise, taper_prominence, the fine curvature scale and
+/// the constrictions' `fine` wrote it.
+json without_constriction_keys(json doc) {
+  for (json& k : doc["constrictions"]) k.erase("fine");
+  for (const char* key : {"min_rise", "taper_prominence", "fine_curvature_radius"})
+    doc["parameters"].erase(key);
+  return doc;
+}
+
 /// `doc` as a skeleton/1 writer before limb junctions and joint kinds wrote it.
 json without_junction_keys(json doc) {
   for (json& joint : doc["joints"])
@@ -310,19 +360,30 @@ TEST(JsonReaders, SkeletonWrittenBeforeJunctionsReadsAsNow) {
   r.result = run_pipeline(r.mesh, r.params, Stage::skeleton);
   ASSERT_GE(r.result.skeleton->constrictions.size(), 1u);
   const json doc = skeleton_document(r.mesh, source("capsule.off"), r.params, r.result);
-  const json old = without_junction_keys(doc);
+  const json old = without_constriction_keys(without_junction_keys(doc));
   ASSERT_FALSE(old["joints"][0].contains("kind"));
   const SkeletonDocument d = skeleton_document_from_json(old, "old.json");
+  // This run had the library's defaults, which the missing constriction keys read as.
   EXPECT_EQ(json_text(to_json(d)), json_text(doc));
   expect_same_joints(d, *r.result.skeleton);
   EXPECT_FALSE(d.parameters.junctions.enabled);
+  const SkeletonParams defaults;
+  EXPECT_EQ(d.parameters.constrictions.min_rise, defaults.constrictions.min_rise);
+  EXPECT_EQ(d.parameters.constrictions.taper_prominence, defaults.constrictions.taper_prominence);
+  EXPECT_EQ(d.parameters.fine_curvature_radius, defaults.fine_curvature_radius);
+  for (const SkeletonDocument::Constriction& k : d.constrictions) EXPECT_FALSE(k.fine);
 
   // The segmentation document's skeleton parameters likewise.
   r.result = run_pipeline(r.mesh, r.params, Stage::segmentation);
   json seg = segmentation_document(r.mesh, source("capsule.off"), r.params, r.result);
-  for (const char* key : {"junctions", "junction_splits", "junction_share", "junction_offset"})
+  for (const char* key : {"junctions", "junction_splits", "junction_share", "junction_offset", "min_rise",
+                          "taper_prominence", "fine_curvature_radius"})
     seg["skeleton"].erase(key);
-  EXPECT_FALSE(segmentation_document_from_json(seg, "old.json").skeleton.junctions.enabled);
+  const SegmentationDocument s = segmentation_document_from_json(seg, "old.json");
+  EXPECT_FALSE(s.skeleton.junctions.enabled);
+  EXPECT_EQ(s.skeleton.constrictions.min_rise, defaults.constrictions.min_rise);
+  EXPECT_EQ(s.skeleton.constrictions.taper_prominence, defaults.constrictions.taper_prominence);
+  EXPECT_EQ(s.skeleton.fine_curvature_radius, defaults.fine_curvature_radius);
 }
 
 TEST(JsonReaders, SegmentationHierarchy) {
@@ -494,6 +555,23 @@ TEST(JsonReadersErrors, SkeletonAndSegmentationReferences) {
   doc["parameters"].erase("junction_share");
   expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
                      {"s.json: parameters: missing key \"junction_share\""});
+  doc = sk;  // the three constriction keys come together
+  doc["parameters"].erase("taper_prominence");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: parameters: missing key \"taper_prominence\""});
+  doc = sk;
+  doc["parameters"].erase("min_rise");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: parameters: missing key \"min_rise\""});
+  doc = sk;
+  doc["parameters"]["fine_curvature_radius"] = "half";
+  expect_input_error(
+      [&] { skeleton_document_from_json(doc, "s.json"); },
+      {"s.json: parameters.fine_curvature_radius: expected a number, got the string \"half\""});
+  doc = sk;
+  doc["constrictions"][0]["fine"] = 1;
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: constrictions[0].fine: expected true or false, got the integer 1"});
   doc = sk;
   doc["joints"][0]["kind"] = "knuckle";
   expect_input_error(

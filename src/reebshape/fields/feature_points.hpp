@@ -37,7 +37,7 @@ struct FeaturePointParams {
   double neighbourhood = 0.05;  ///< radius of the local-maximum test, fraction of the diameter
   double tolerance = 0.2;       ///< E1-E2 pairing distance, fraction of the diameter
   double merge_radius = 0.1;    ///< feature points closer than this are merged, fraction of the diameter
-  bool refine = true;
+  bool refine = true;           ///< a confirmed point moves to the maximum of f1 + f2 within `neighbourhood`
 };
 
 struct FeaturePoints {

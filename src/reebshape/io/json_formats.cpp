@@ -51,6 +51,7 @@ json field_parameters_json(const FieldSpec& spec) {
     j["neighbourhood"] = spec.features.neighbourhood;
     j["tolerance"] = spec.features.tolerance;
     j["merge"] = spec.features.merge_radius;
+    j["refine"] = spec.features.refine;
   }
   if (spec.kind == FieldKind::integral) j["base_vertices"] = spec.base_vertices;
   if (spec.kind == FieldKind::curvature_index) j["radius"] = spec.radius;
@@ -107,11 +108,14 @@ json skeleton_params_json(const SkeletonParams& p) {
           {"curvature_spacing", p.measures.curvature_spacing},
           {"smoothing", p.constrictions.smoothing},
           {"prominence", p.constrictions.min_prominence},
+          {"min_rise", p.constrictions.min_rise},
           {"end_margin", p.constrictions.end_margin},
           {"neck_window", p.constrictions.neck_window},
           {"girth_rise", p.constrictions.girth_rise},
           {"perimeter_tolerance", p.constrictions.perimeter_tolerance},
+          {"taper_prominence", p.constrictions.taper_prominence},
           {"suppression", p.constrictions.suppression},
+          {"fine_curvature_radius", p.fine_curvature_radius},
           {"junctions", p.junctions.enabled},
           {"junction_splits", p.junctions.splits},
           {"junction_share", p.junctions.max_share},
@@ -204,6 +208,7 @@ json skeleton_body_json(const EnhancedSkeleton& sk) {
                              {"g", k.g},
                              {"prominence", k.prominence},
                              {"perimeter", k.perimeter},
+                             {"fine", k.fine},
                              {"centroid", vec3_json(k.centroid)},
                              {"closed", k.closed},
                              {"contour", polyline_json(k.contour)}});

@@ -331,6 +331,15 @@ SkeletonParams read_skeleton_params(const At& at) {
   p.constrictions.girth_rise = at.key("girth_rise").real();
   p.constrictions.perimeter_tolerance = at.key("perimeter_tolerance").real();
   p.constrictions.suppression = at.key("suppression").real();
+  // Written before these three keys (always written together): the library's defaults. Such a
+  // document came from an older constriction test (no min_rise, no taper rule, one curvature
+  // scale) that no value of the new parameters reproduces, so there is no old behaviour to read
+  // them as.
+  if (at.has("min_rise") || at.has("taper_prominence") || at.has("fine_curvature_radius")) {
+    p.constrictions.min_rise = at.key("min_rise").real();
+    p.constrictions.taper_prominence = at.key("taper_prominence").real();
+    p.fine_curvature_radius = at.key("fine_curvature_radius").real();
+  }
   // Written before junctions: that run looked for none.
   p.junctions.enabled = false;
   if (at.has("junctions")) {
@@ -542,6 +551,7 @@ SkeletonDocument skeleton_document_from_json(const json& document, const std::st
     k.g = at.key("g").real();
     k.prominence = at.key("prominence").real();
     k.perimeter = at.key("perimeter").real();
+    if (const auto fine = at.optional_key("fine")) k.fine = fine->boolean();  // absent before: false
     k.centroid = at.key("centroid").vec3();
     k.closed = at.key("closed").boolean();
     k.contour = at.key("contour").polyline();
@@ -661,6 +671,7 @@ json to_json(const SkeletonDocument& d) {
                              {"g", k.g},
                              {"prominence", k.prominence},
                              {"perimeter", k.perimeter},
+                             {"fine", k.fine},
                              {"centroid", vec3_json(k.centroid)},
                              {"closed", k.closed},
                              {"contour", polyline_json(k.contour)}});

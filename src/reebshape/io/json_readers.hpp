@@ -128,6 +128,7 @@ struct SkeletonDocument {
   struct Constriction {
     std::uint32_t arc = 0;
     double f = 0, g = 0, prominence = 0, perimeter = 0;
+    bool fine = false;  ///< found at fine_curvature_radius only (false when the key is absent)
     Vec3 centroid;
     bool closed = false;
     std::vector<Vec3> contour;
@@ -166,7 +167,9 @@ struct SkeletonDocument {
   FieldInfo field;
   /// The keys of `parameters` (skeleton_params_json); constriction_measure is also `measure`.
   /// Members the format does not hold keep their defaults; a document without the junction keys
-  /// (written before junctions) has junctions.enabled = false, as its run looked for none.
+  /// (written before junctions) has junctions.enabled = false, as its run looked for none; one
+  /// without min_rise, taper_prominence and fine_curvature_radius (written before them; one of
+  /// them present, all three are required) has the library's defaults for them.
   SkeletonParams parameters;
   std::int64_t loops = 0;
   std::size_t components = 0;
