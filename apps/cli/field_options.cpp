@@ -30,6 +30,10 @@ void add_field_parameter_options(CLI::App& app, FieldOptions& o) {
       ->capture_default_str();
   app.add_option("--merge", p.features.merge_radius, "features: merge radius, fraction of the diameter")
       ->capture_default_str();
+  app.add_option("--refine", p.features.refine,
+                 "features: move each feature point to the maximum of f1 + f2 within its neighbourhood "
+                 "(false: keep the local maximum of f1)")
+      ->capture_default_str();
 }
 
 FieldSpec resolve_field_spec(const std::string& type_or_file, const FieldOptions& o, const Mesh& mesh) {

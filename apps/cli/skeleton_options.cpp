@@ -21,11 +21,21 @@ void add_skeleton_options(CLI::App& app, SkeletonOptions& o) {
                  "evaluate the curvature on contours this many contour radii apart (interpolated between)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--fine-curvature-radius", p.fine_curvature_radius,
+                 "also look for constrictions in the curvature index at this sphere radius, a fraction "
+                 "of the contour's radius (kept where none of the main scale is close; 0: one scale only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 4.0));
   app.add_option("--smoothing", p.constrictions.smoothing, "Gaussian smoothing of g(f), sigma in samples")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--prominence", p.constrictions.min_prominence,
                  "smallest prominence of a constriction's minimum")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--min-rise", p.constrictions.min_rise,
+                 "smallest rise of g on the lower side of a constriction's minimum (relative to the "
+                 "minimum for perimeter and area)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--end-margin", p.constrictions.end_margin,
@@ -37,7 +47,9 @@ void add_skeleton_options(CLI::App& app, SkeletonOptions& o) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--girth-rise", p.constrictions.girth_rise,
-                 "a constriction's perimeter grows by this fraction on both sides within --neck-window")
+                 "the girth's rise (or fall, to 1/(1 + this)) that counts on each side of a constriction "
+                 "within --neck-window: falling on both sides (a bulge) rejects it, on one (a taper) asks "
+                 "--taper-prominence")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--neck-window", p.constrictions.neck_window,
@@ -45,7 +57,11 @@ void add_skeleton_options(CLI::App& app, SkeletonOptions& o) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--perimeter-tolerance", p.constrictions.perimeter_tolerance,
-                 "a constriction's perimeter is within this fraction of a local perimeter minimum")
+                 "kept for compatibility (written in the JSON parameters), no effect")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--taper-prominence", p.constrictions.taper_prominence,
+                 "the prominence a constriction on a taper (the girth thinning on one side only) needs")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option(

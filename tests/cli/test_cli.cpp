@@ -228,6 +228,20 @@ TEST(CliField, FeaturePointsOfTheBundledHumans) {
   }
 }
 
+TEST(CliField, FeaturesOptionsInTheReport) {
+  const std::string mesh = quote(source_path("data/human/human_man.obj").string());
+  const auto r = run_cli("field " + mesh + " --type features --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json p = json::parse(r.out)["parameters"];
+  EXPECT_EQ(p["refine"], true);  // FeaturePointParams' default
+  EXPECT_EQ(p["merge"], 0.1);
+  const auto off = run_cli("field " + mesh + " --type features --refine false --merge 0.15 --json");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  const json q = json::parse(off.out)["parameters"];
+  EXPECT_EQ(q["refine"], false);
+  EXPECT_EQ(q["merge"], 0.15);
+}
+
 TEST(CliField, WritesOneValuePerVertexAndRefusesBadSources) {
   const auto dir = scratch_dir("field");
   const auto mesh = source_path("data/torus/torus.obj").string();

@@ -123,7 +123,7 @@ TEST(CliReeb, JsonHasEveryDocumentedKey) {
   EXPECT_EQ(j["format"], "reebshape.reebgraph/1");
   EXPECT_EQ(j["mesh"]["file"], source_path("data/hand/hand_lowres.obj").string());
   EXPECT_EQ(j["field"]["name"], "features");
-  for (const char* key : {"neighbourhood", "tolerance", "merge"})
+  for (const char* key : {"neighbourhood", "tolerance", "merge", "refine"})
     EXPECT_TRUE(j["field"]["parameters"].contains(key)) << key;
   ASSERT_FALSE(j["nodes"].empty());
   for (const json& n : j["nodes"]) {

@@ -111,6 +111,42 @@ TEST(CliSkeleton, BundledHumanHasItsLimbs) {
   EXPECT_EQ(k["constrictions"], j["constrictions"]);
 }
 
+TEST(CliSkeleton, ConstrictionOptionsAreWritten) {
+  // The defaults, then every constriction option and the features' --refine at values of their own:
+  // the JSON's parameters hold what was asked, each constriction says whether it is fine.
+  const auto dir = scratch_dir("skeleton-constriction-options");
+  const std::string mesh = (dir / "necked.ply").string();
+  ASSERT_EQ(run_cli("generate necked-capsule --resolution 12 -o " + quote(mesh)).exit_code, 0);
+  const fs::path out = dir / "s.json";
+  auto r = run_cli("-q skeleton " + quote(mesh) + " -o " + quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  json j = json::parse(read_text(out));
+  EXPECT_EQ(j["parameters"]["min_rise"], 0.002);
+  EXPECT_EQ(j["parameters"]["taper_prominence"], 0.05);
+  EXPECT_EQ(j["parameters"]["fine_curvature_radius"], 0.0);
+  EXPECT_EQ(j["field"]["parameters"]["refine"], true);
+  ASSERT_FALSE(j["constrictions"].empty());
+  for (const json& k : j["constrictions"]) EXPECT_EQ(k["fine"], false);  // one scale only
+
+  r = run_cli(
+      "-q skeleton " + quote(mesh) + " -o " + quote(out.string()) +
+      " --min-rise 0.001 --taper-prominence 0.08 --fine-curvature-radius 0.5 --perimeter-tolerance 0.2"
+      " --refine false");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = json::parse(read_text(out));
+  EXPECT_EQ(j["parameters"]["min_rise"], 0.001);
+  EXPECT_EQ(j["parameters"]["taper_prominence"], 0.08);
+  EXPECT_EQ(j["parameters"]["fine_curvature_radius"], 0.5);
+  EXPECT_EQ(j["parameters"]["perimeter_tolerance"], 0.2);
+  EXPECT_EQ(j["field"]["parameters"]["refine"], false);
+  for (const json& k : j["constrictions"]) EXPECT_TRUE(k["fine"].is_boolean());
+
+  // The help says what perimeter_tolerance is now.
+  const auto help = run_cli("skeleton --help");
+  EXPECT_NE(help.out.find("kept for compatibility"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--refine"), std::string::npos) << help.out;
+}
+
 TEST(CliSkeleton, Refusals) {
   const auto dir = scratch_dir("skeleton-refusals");
   const fs::path out = dir / "s.json";
@@ -137,6 +173,16 @@ TEST(CliSkeleton, Refusals) {
                  "negative offset");
   expect_refused("skeleton " + quote(torus) + " --junctions maybe -o " + quote(out.string()),
                  "not a boolean");
+  expect_refused("skeleton " + quote(torus) + " --min-rise -0.001 -o " + quote(out.string()),
+                 "negative rise");
+  expect_refused("skeleton " + quote(torus) + " --taper-prominence -1 -o " + quote(out.string()),
+                 "negative taper prominence");
+  expect_refused("skeleton " + quote(torus) + " --fine-curvature-radius 5 -o " + quote(out.string()),
+                 "fine radius above 4");
+  expect_refused("skeleton " + quote(torus) + " --fine-curvature-radius -0.5 -o " + quote(out.string()),
+                 "negative fine radius");
+  expect_refused("skeleton " + quote(torus) + " --refine maybe -o " + quote(out.string()),
+                 "refine not a boolean");
 }
 
 }  // namespace
