@@ -319,6 +319,11 @@ const std::vector<OptionDef>& option_table() {
     t.push_back(member(
         "merge", Group::field, "features: merge radius, a fraction of the diameter",
         [](auto& p) -> auto& { return p.field.features.merge_radius; }));
+    t.push_back(member(
+        "refine", Group::field,
+        "features: move each feature point to the maximum of f1 + f2 within its neighbourhood "
+        "(False: keep the local maximum of f1)",
+        [](auto& p) -> auto& { return p.field.features.refine; }));
     // Graph (ReebSimplifyParams): --simplify, --min-area, --simplify-loops.
     t.push_back(member(
         "simplify", Group::graph,
@@ -368,11 +373,21 @@ const std::vector<OptionDef>& option_table() {
         "evaluate the curvature on contours this many contour radii apart (interpolated between)",
         [](auto& p) -> auto& { return p.skeleton.measures.curvature_spacing; }));
     t.push_back(member(
+        "fine_curvature_radius", Group::skeleton,
+        "also look for constrictions in the curvature index at this sphere radius, a fraction of the "
+        "contour's radius (kept where none of the main scale is close; 0: one scale only)",
+        [](auto& p) -> auto& { return p.skeleton.fine_curvature_radius; }));
+    t.push_back(member(
         "smoothing", Group::skeleton, "Gaussian smoothing of g(f), sigma in samples",
         [](auto& p) -> auto& { return p.skeleton.constrictions.smoothing; }));
     t.push_back(member(
         "prominence", Group::skeleton, "smallest prominence of a constriction's minimum",
         [](auto& p) -> auto& { return p.skeleton.constrictions.min_prominence; }));
+    t.push_back(member(
+        "min_rise", Group::skeleton,
+        "smallest rise of g on the lower side of a constriction's minimum (relative to the minimum "
+        "for perimeter and area)",
+        [](auto& p) -> auto& { return p.skeleton.constrictions.min_rise; }));
     t.push_back(member(
         "end_margin", Group::skeleton, "ignore minima in this fraction of the arc's f-range at each end",
         [](auto& p) -> auto& { return p.skeleton.constrictions.end_margin; }));
@@ -381,7 +396,8 @@ const std::vector<OptionDef>& option_table() {
         [](auto& p) -> auto& { return p.skeleton.constrictions.suppression; }));
     t.push_back(member(
         "girth_rise", Group::skeleton,
-        "a constriction's perimeter grows by this fraction on both sides within neck_window",
+        "the girth's rise (or fall, to 1/(1 + this)) that counts on each side of a constriction within "
+        "neck_window: falling on both sides (a bulge) rejects it, on one (a taper) asks taper_prominence",
         [](auto& p) -> auto& { return p.skeleton.constrictions.girth_rise; }));
     t.push_back(member(
         "neck_window", Group::skeleton,
@@ -389,8 +405,12 @@ const std::vector<OptionDef>& option_table() {
         [](auto& p) -> auto& { return p.skeleton.constrictions.neck_window; }));
     t.push_back(member(
         "perimeter_tolerance", Group::skeleton,
-        "a constriction's perimeter is within this fraction of a local perimeter minimum",
+        "kept for compatibility (written in the JSON parameters), no effect",
         [](auto& p) -> auto& { return p.skeleton.constrictions.perimeter_tolerance; }));
+    t.push_back(member(
+        "taper_prominence", Group::skeleton,
+        "the prominence a constriction on a taper (the girth thinning on one side only) needs",
+        [](auto& p) -> auto& { return p.skeleton.constrictions.taper_prominence; }));
     t.push_back(member(
         "junctions", Group::skeleton,
         "the skeleton's limb junctions: joints where a limb meets the body without narrowing (False: none)",
@@ -882,6 +902,8 @@ CLI's message ("FILE:LINE: what" or "FILE: byte N: what") on malformed input.)do
       .def_readonly("prominence", &Constriction::prominence,
                     "how far g rises around the minimum (ConstrictionParams)")
       .def_readonly("perimeter", &Constriction::perimeter, "the contour's length")
+      .def_readonly("fine", &Constriction::fine,
+                    "found at fine_curvature_radius only (none of the main scale is close)")
       .def_property_readonly(
           "centroid", [](const Constriction& k) { return vec3_tuple(k.centroid); },
           "the contour's centre (x, y, z)")

@@ -389,6 +389,7 @@ def test_skeleton_records(human_skeleton, human_cli):
     for k, d in zip(s.constrictions, doc["constrictions"]):
         assert (k.arc, k.f, k.g, k.prominence, k.perimeter, k.closed) == (d["arc"], d["f"], d["g"], d["prominence"],
                                                                           d["perimeter"], d["closed"])
+        assert k.fine is d["fine"]
         assert list(k.centroid) == d["centroid"]
         assert np.array_equal(k.contour, d["contour"]) and not k.contour.flags.owndata
     for k, d in zip(s.junctions, doc["junctions"]):
@@ -446,6 +447,37 @@ def test_junction_defaults_are_the_clis(human_cli):
     for key in ("junctions", "junction_splits", "junction_share", "junction_offset"):
         assert sig[key].default == written[key], key
     assert sig["junctions"].default is True and "junction_share : default" in rs.skeleton.__doc__
+
+
+def test_constriction_defaults_are_the_clis(human_cli):
+    sig = inspect.signature(rs.skeleton).parameters
+    written = human_cli["skeleton"]["parameters"]
+    for key in ("min_rise", "taper_prominence", "fine_curvature_radius", "perimeter_tolerance"):
+        assert sig[key].default == written[key], key
+    assert (sig["min_rise"].default, sig["taper_prominence"].default, sig["fine_curvature_radius"].default) == (
+        0.002, 0.05, 0.0)
+    assert "no effect" in rs.skeleton.__doc__.split("perimeter_tolerance : default")[1].split(" : default")[0]
+    # refine is a features option, as neighbourhood, tolerance and merge.
+    for function in (rs.compute_field, rs.reeb_graph, rs.skeleton, rs.segment):
+        assert inspect.signature(function).parameters["refine"].default is True
+    assert human_cli["field_report"]["parameters"]["refine"] is True
+    assert human_cli["skeleton"]["field"]["parameters"]["refine"] is True
+    assert "refine : default True" in rs.compute_field.__doc__
+
+
+def test_constriction_options(human):
+    s = rs.skeleton(human, min_rise=0.001, taper_prominence=0.08, fine_curvature_radius=0.5)
+    doc = json.loads(s.to_json())
+    p = doc["parameters"]
+    assert (p["min_rise"], p["taper_prominence"], p["fine_curvature_radius"]) == (0.001, 0.08, 0.5)
+    assert [k.fine for k in s.constrictions] == [k["fine"] for k in doc["constrictions"]]
+    assert all(isinstance(k.fine, bool) for k in s.constrictions)
+    with pytest.raises(TypeError, match="fine_curvature_radius: expected a number"):
+        rs.skeleton(human, fine_curvature_radius=True)
+    plain = rs.compute_field(human, "features", refine=False)
+    assert plain.parameters["refine"] is False
+    with pytest.raises(TypeError, match="refine: expected a bool"):
+        rs.compute_field(human, refine=1)
 
 
 # --- segmentation ----------------------------------------------------------------------------
