@@ -51,14 +51,22 @@ Mesh generate(const GenerateOptions& o) {
                          translated(make_cylinder(2 * r, r), {-3, 0, 0})});
   }
   // Shapes of known geometry for the skeleton: a capsule of radius 0.5 and length 6, necked (radius
-  // x 0.7) at z = 2.4; a hand of capsules with two necks per digit (capsule_hand_necks).
+  // x 0.7) at z = 2.4; a hand of capsules with two necks per digit (capsule_hand_necks); a
+  // four-legged animal with known leg bases and knees.
   if (o.kind == "capsule") return make_capsule(0.5, 6.0, 8 * r, 3 * r);
   if (o.kind == "necked-capsule") return make_necked_capsule(0.5, 6.0, 2.4, 0.3, 0.35, 8 * r, 3 * r);
   if (o.kind == "hand") {
-    // 46k faces at cell 0.035; faces grow as 1 / cell².
+    // 46k faces at cell 0.035; faces grow as 1 / cell²; the cell is at most 0.1 (about 5.6k faces).
     const double faces = o.faces > 0 ? static_cast<double>(o.faces) : 46000.0;
-    if (faces < 2000 || faces > 2e7) throw InputError("hand: --faces must be in 2000..20000000");
+    if (faces < 6000 || faces > 2e7) throw InputError("hand: --faces must be in 6000..20000000");
     return make_capsule_hand(0.035 * std::sqrt(46000.0 / faces));
+  }
+  // A four-legged animal: body, four legs with a knee each, neck and head, tail (four_legged_truth).
+  if (o.kind == "fourleg") {
+    // 60k faces at cell 0.035; the cell is at most 0.1 (about 7k faces).
+    const double faces = o.faces > 0 ? static_cast<double>(o.faces) : 60000.0;
+    if (faces < 8000 || faces > 2e7) throw InputError("fourleg: --faces must be in 8000..20000000");
+    return make_four_legged(0.035 * std::sqrt(60000.0 / faces));
   }
   // Shapes of known parts for segmentation (PartShape): a chair, a cup, an octopus, a bracket.
   for (const auto& [name, shape] :
@@ -76,12 +84,12 @@ Runner add_generate_command(CLI::App& app, const Context&) {
   app.add_option(
          "KIND", o->kind,
          "sphere, torus, genus, cylinder, disk, mobius, bowtie, nonmanifold-edge, components, capsule, "
-         "necked-capsule, hand, chair, cup, octopus, bracket")
+         "necked-capsule, hand, fourleg, chair, cup, octopus, bracket")
       ->required();
   app.add_option("-o,--output", o->output, "output mesh (.off .obj .ply)")->required();
   app.add_option("--resolution", o->resolution, "resolution (faces grow with its square)");
   app.add_option("--genus", o->genus, "genus of the `genus` surface");
-  app.add_option("--faces", o->faces, "approximate number of faces (sphere, torus, hand)");
+  app.add_option("--faces", o->faces, "approximate number of faces (sphere, torus, hand, fourleg)");
   return [o]() {
     write_mesh(o->output, generate(*o));
     return 0;

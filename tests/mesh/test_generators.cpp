@@ -496,6 +496,68 @@ TEST(Generators, CapsuleHand) {
   EXPECT_NEAR(winding_number(m, {0, 0, 0}), 1.0, 1e-6);
 }
 
+TEST(Generators, CapsuleHandFingerBasesOnThePalm) {
+  const std::vector<Vec3> bases = capsule_hand_finger_bases(), necks = capsule_hand_necks();
+  ASSERT_EQ(bases.size(), 5u);
+  for (std::size_t d = 0; d < 5; ++d) {
+    SCOPED_TRACE(d);
+    // On the digit's axis, before its first joint, and inside the hand (the digit covers it).
+    const Vec3 along = normalized(necks[2 * d + 1] - necks[2 * d]);
+    EXPECT_LT(norm(cross(necks[2 * d] - bases[d], along)), 1e-9);
+    EXPECT_GT(dot(necks[2 * d] - bases[d], along), 0.1);
+    EXPECT_LT(capsule_hand_sdf(bases[d]), -0.1);
+  }
+  EXPECT_NEAR(bases[2].y, 0.4 + 0.15, 1e-9);  // the middle finger: the palm's edge + its rounding
+}
+
+TEST(Generators, FourLegged) {
+  const Mesh m = make_four_legged(0.035);
+  EXPECT_GT(m.face_count(), 40000u);
+  EXPECT_LT(m.face_count(), 80000u);
+  const MeshReport rep = check(m, {2, 0, 0, true});
+  EXPECT_GT(test::raw_signed_volume(m), 0);
+  // The documented extent, to a cell.
+  const Vec3 lo{-1.65, -0.48, -1.33}, hi{1.56, 0.48, 0.84};
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(rep.bbox_min[a], lo[a], 0.035) << a;
+    EXPECT_NEAR(rep.bbox_max[a], hi[a], 0.035) << a;
+  }
+  const FourLeggedTruth t = four_legged_truth();
+  ASSERT_EQ(t.leg_bases.size(), 4u);
+  ASSERT_EQ(t.knees.size(), 4u);
+  ASSERT_EQ(t.feet.size(), 4u);
+  EXPECT_EQ(t.articulation_count(), 11u);
+  EXPECT_LT(t.leg_radius, 0.5 * 0.38);  // clearly thinner than the body
+  EXPECT_LT(t.tail_radius, 0.5 * t.leg_radius);
+  for (std::size_t leg = 0; leg < 4; ++leg) {
+    SCOPED_TRACE(leg);
+    const Vec3 base = t.leg_bases[leg], knee = t.knees[leg], foot = t.feet[leg];
+    EXPECT_LT(base.z, -0.15);  // under the body, at its corners
+    EXPECT_GT(std::abs(base.x), 0.5);
+    EXPECT_GT(std::abs(base.y), 0.2);
+    const Vec3 along = normalized(foot - base);
+    EXPECT_LT(norm(cross(knee - base, along)), 1e-9);  // one axis
+    EXPECT_GT(dot(knee - base, along), 0.4);
+    EXPECT_GT(dot(foot - knee, along), 0.4);
+    for (const Vec3 p : {base, knee, foot}) EXPECT_NEAR(winding_number(m, p), 1.0, 1e-6);
+    // The knee is a neck of radius 0.09: thinner than mid-thigh and mid-shin.
+    const double r = distance_to_mesh(m, knee);
+    EXPECT_NEAR(r, t.knee_radius, 0.01);
+    EXPECT_LT(r, 0.85 * distance_to_mesh(m, 0.5 * (base + knee)));
+    EXPECT_LT(r, 0.85 * distance_to_mesh(m, 0.5 * (knee + foot)));
+    EXPECT_NEAR(distance_to_mesh(m, 0.5 * (knee + foot)), t.leg_radius, 0.01);
+  }
+  for (const Vec3 p : {t.neck_base, t.head_base, t.tail_base, t.tail_tip})
+    EXPECT_NEAR(winding_number(m, p), 1.0, 1e-6);
+  EXPECT_NEAR(distance_to_mesh(m, 0.5 * (t.tail_base + t.tail_tip)), t.tail_radius, 0.01);
+  EXPECT_NEAR(distance_to_mesh(m, 0.5 * (t.neck_base + t.head_base)), t.neck_radius, 0.01);
+  EXPECT_NEAR(norm(t.head_tip - Vec3{1.56, 0, 0.66}), 0, 0.01);
+  EXPECT_LT(winding_number(m, {0, 0, 0.5}), 1e-6);   // above the back: outside
+  EXPECT_LT(winding_number(m, {0, 0, -0.7}), 1e-6);  // between the legs
+  EXPECT_NEAR(winding_number(m, {0, 0, 0}), 1.0, 1e-6);
+  EXPECT_THROW(make_four_legged(0), Error);
+}
+
 TEST(Generators, CapsuleHandFine) {
   const Mesh m = make_capsule_hand(0.02);  // ~142k faces, a few tenths of a second
   check(m, {2, 0, 0, true});

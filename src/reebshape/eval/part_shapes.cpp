@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include "reebshape/common/error.hpp"
 #include "reebshape/mesh/marching_tetrahedra.hpp"
@@ -50,6 +51,11 @@ double smooth_min(double a, double b, double k) {
   return std::min(a, b) - h * h * k / 4;
 }
 
+double palm_sdf(Vec3 p) {  // the distance to the rectangle in z = 0, minus the rounding
+  const double qx = std::max(std::abs(p.x) - kPalmHalfX, 0.0), qy = std::max(std::abs(p.y) - kPalmHalfY, 0.0);
+  return std::sqrt(qx * qx + qy * qy + p.z * p.z) - kPalmRound;
+}
+
 double digit_sdf(const Digit& d, Vec3 p) {
   const double total = d.length[0] + d.length[1] + d.length[2];
   const double s = std::clamp(dot(p - d.base, d.dir), 0.0, total);
@@ -64,9 +70,7 @@ double digit_sdf(const Digit& d, Vec3 p) {
 }  // namespace
 
 double capsule_hand_sdf(Vec3 p) {
-  // The palm: distance to the rectangle in z = 0, minus the rounding.
-  const double qx = std::max(std::abs(p.x) - kPalmHalfX, 0.0), qy = std::max(std::abs(p.y) - kPalmHalfY, 0.0);
-  double d = std::sqrt(qx * qx + qy * qy + p.z * p.z) - kPalmRound;
+  double d = palm_sdf(p);
   for (const Digit& digit : hand_digits()) d = smooth_min(d, digit_sdf(digit, p), 0.3 * kFingerRadius);
   return d;
 }
@@ -93,6 +97,141 @@ std::vector<Vec3> capsule_hand_necks() {
     necks.push_back(d.base + (d.length[0] + d.length[1]) * d.dir);
   }
   return necks;
+}
+
+std::vector<Vec3> capsule_hand_finger_bases() {
+  std::vector<Vec3> bases;
+  for (const Digit& d : hand_digits()) {
+    // Each axis starts inside the palm (or on its rectangle) and moves away from the rectangle, so
+    // the palm's distance grows along it: bisect for its zero.
+    double in = 0, out = d.length[0];
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (in + out);
+      (palm_sdf(d.base + mid * d.dir) < 0 ? in : out) = mid;
+    }
+    bases.push_back(d.base + 0.5 * (in + out) * d.dir);
+  }
+  return bases;
+}
+
+namespace {
+
+// The four-legged animal (four_legged_sdf's comment has the dimensions).
+struct Limb {
+  Vec3 start, dir;  // the axis, from inside the body
+  double length, radius;
+  double knee = -1;  // along the axis, or none
+};
+
+constexpr Vec3 kBodyRadii{1.0, 0.42, 0.38};
+constexpr double kLegRadius = 0.12, kLegLength = 1.2, kKnee = 0.72;
+constexpr double kNeckRadius = 0.13, kNeckLength = 0.72, kTailRadius = 0.05;
+constexpr Vec3 kHeadRadii{0.28, 0.17, 0.18}, kHeadOffset{0.1, 0, 0.03};
+
+const std::vector<Limb>& four_legged_limbs() {
+  static const std::vector<Limb> limbs = [] {
+    std::vector<Limb> out;
+    for (const double x : {0.62, -0.62})    // front, hind
+      for (const double y : {0.22, -0.22})  // left, right
+        out.push_back(
+            {{x, y, 0}, normalized(Vec3{0, y > 0 ? 0.12 : -0.12, -1}), kLegLength, kLegRadius, kKnee});
+    out.push_back({{0.72, 0, 0.08}, normalized(Vec3{1, 0, 1.2}), kNeckLength, kNeckRadius});
+    const Vec3 tail_start{-0.85, 0, 0.08}, tail_end{-1.6, 0, 0.42};
+    out.push_back({tail_start, normalized(tail_end - tail_start), norm(tail_end - tail_start), kTailRadius});
+    return out;
+  }();
+  return limbs;
+}
+constexpr std::size_t kNeck = 4, kTail = 5;
+
+Vec3 limb_end(const Limb& l) {
+  return l.start + l.length * l.dir;
+}
+Vec3 head_centre() {
+  return limb_end(four_legged_limbs()[kNeck]) + kHeadOffset;
+}
+
+// Quilez's ellipsoid bound (exact on the surface); the centre, where it is 0/0, is inside.
+double ellipsoid_sdf(Vec3 p, Vec3 centre, Vec3 r) {
+  const Vec3 q = p - centre;
+  const double k0 = norm(Vec3{q.x / r.x, q.y / r.y, q.z / r.z});
+  const double k1 = norm(Vec3{q.x / (r.x * r.x), q.y / (r.y * r.y), q.z / (r.z * r.z)});
+  if (k1 < 1e-12) return -std::min({r.x, r.y, r.z});
+  return k0 * (k0 - 1) / k1;
+}
+
+double limb_sdf(const Limb& l, Vec3 p) {
+  const double s = std::clamp(dot(p - l.start, l.dir), 0.0, l.length);
+  double r = l.radius;
+  if (l.knee >= 0) {
+    const double u = (s - l.knee) / kJointWidth;
+    r *= 1 - kJointDepth * std::exp(-u * u);
+  }
+  return norm(p - (l.start + s * l.dir)) - r;
+}
+
+// The two parameters t where start + t dir crosses the ellipsoid (t0 <= t1); start inside gives
+// t0 < 0 < t1.
+std::pair<double, double> ellipsoid_crossings(Vec3 start, Vec3 dir, Vec3 centre, Vec3 r) {
+  const Vec3 q = start - centre;
+  const Vec3 a{q.x / r.x, q.y / r.y, q.z / r.z}, b{dir.x / r.x, dir.y / r.y, dir.z / r.z};
+  const double qa = dot(b, b), qb = 2 * dot(a, b), qc = dot(a, a) - 1;
+  const double root = std::sqrt(qb * qb - 4 * qa * qc);
+  return {(-qb - root) / (2 * qa), (-qb + root) / (2 * qa)};
+}
+
+}  // namespace
+
+double four_legged_sdf(Vec3 p) {
+  double d = ellipsoid_sdf(p, {0, 0, 0}, kBodyRadii);
+  const std::vector<Limb>& limbs = four_legged_limbs();
+  // The head on the neck first, then every limb on the body.
+  const double head =
+      smooth_min(ellipsoid_sdf(p, head_centre(), kHeadRadii), limb_sdf(limbs[kNeck], p), 0.3 * kNeckRadius);
+  for (std::size_t i = 0; i < limbs.size(); ++i)
+    d = smooth_min(d, i == kNeck ? head : limb_sdf(limbs[i], p), 0.3 * limbs[i].radius);
+  return d;
+}
+
+Mesh make_four_legged(double cell) {
+  require(std::isfinite(cell) && cell > 0 && cell <= 0.1, "four-legged shape needs 0 < cell <= 0.1");
+  Vec3 lo = -kBodyRadii, hi = kBodyRadii;
+  const auto grow = [&](Vec3 p, Vec3 r) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a] - r[a]);
+      hi[a] = std::max(hi[a], p[a] + r[a]);
+    }
+  };
+  for (const Limb& l : four_legged_limbs())
+    for (const Vec3 end : {l.start, limb_end(l)}) grow(end, {l.radius, l.radius, l.radius});
+  grow(head_centre(), kHeadRadii);
+  const Vec3 margin{2 * cell, 2 * cell, 2 * cell};
+  return make_implicit_surface(four_legged_sdf, lo - margin, hi + margin, cell);
+}
+
+FourLeggedTruth four_legged_truth() {
+  FourLeggedTruth t;
+  const std::vector<Limb>& limbs = four_legged_limbs();
+  const auto exit_body = [](const Limb& l) {
+    return l.start + ellipsoid_crossings(l.start, l.dir, {0, 0, 0}, kBodyRadii).second * l.dir;
+  };
+  for (std::size_t i = 0; i < 4; ++i) {
+    t.leg_bases.push_back(exit_body(limbs[i]));
+    t.knees.push_back(limbs[i].start + limbs[i].knee * limbs[i].dir);
+    t.feet.push_back(limb_end(limbs[i]));
+  }
+  const Limb& neck = limbs[kNeck];
+  t.neck_base = exit_body(neck);
+  t.head_base =
+      neck.start + ellipsoid_crossings(neck.start, neck.dir, head_centre(), kHeadRadii).first * neck.dir;
+  t.tail_base = exit_body(limbs[kTail]);
+  t.head_tip = head_centre() + Vec3{kHeadRadii.x, 0, 0};
+  t.tail_tip = limb_end(limbs[kTail]);
+  t.leg_radius = kLegRadius;
+  t.knee_radius = kLegRadius * (1 - kJointDepth);
+  t.neck_radius = kNeckRadius;
+  t.tail_radius = kTailRadius;
+  return t;
 }
 
 namespace {
