@@ -278,7 +278,8 @@ TEST(JsonReaders, SkeletonJunctionsAndJointKinds) {
   Computed r{make_genus_surface(2, 12), {}, {}};
   r.params.field = height({0.3, 0.2, 1});
   r.params.simplify.persistence = 0;
-  r.params.skeleton.junctions = {.enabled = true, .splits = true, .max_share = 1, .offset = 0};
+  r.params.skeleton.junctions = {
+      .enabled = true, .splits = true, .max_share = 1, .core_share = 1, .offset = 0, .max_widening = 1e9, .min_length = 0};
   r.result = run_pipeline(r.mesh, r.params, Stage::skeleton);
   const EnhancedSkeleton& sk = *r.result.skeleton;
   ASSERT_GE(sk.junctions.size(), 1u);

@@ -286,6 +286,9 @@ Segmentation segment_mesh(const Mesh& mesh, const Topology& topology, const Scal
     for (const u32 c : order) {
       const Constriction& k = sk.constrictions[c];
       if (k.arc >= fg.arcs.size()) throw Error("segment_mesh: a constriction names a missing arc");
+      // Only where the girth narrows: a bend of even girth (an elbow, a knee) is a joint of the
+      // skeleton, not a boundary people draw between parts.
+      if (!k.neck) continue;
       arc_levels[k.arc].push_back(k.f);
       arc_constrictions[k.arc].push_back(c);
     }

@@ -42,6 +42,38 @@ std::vector<ProfileMinimum> find_constrictions(const ArcProfile& profile, const 
   auto radius = [&](std::size_t i) { return p[i] / (2 * std::numbers::pi); };
   const double range = profile.hi - profile.lo;
 
+  // A narrowing (the neck test that was a veto before the girth became a support): from the
+  // narrowest contour near the minimum (downhill in P, at most half the window away: the two
+  // minima can be a few samples apart), the girth reaches (1 + rise) times its own within the
+  // window on each side, no contour on the way `perimeter_tolerance` thinner.
+  const auto is_neck = [&](std::size_t i, double window) {
+    std::size_t narrow = i;
+    for (;;) {
+      std::size_t next = narrow;
+      if (narrow > 0 && p[narrow - 1] < p[next]) next = narrow - 1;
+      if (narrow + 1 < n && p[narrow + 1] < p[next]) next = narrow + 1;
+      if (next == narrow || std::abs(s[next] - s[i]) > 0.5 * window) break;
+      narrow = next;
+    }
+    const double rise = (1 + params.girth_rise) * p[narrow];
+    double thinnest = p[narrow];
+    bool left = false, right = false;
+    for (std::size_t j = narrow; j-- > 0 && std::abs(s[j] - s[narrow]) <= window;) {
+      if (p[j] >= rise) {
+        left = true;
+        break;
+      }
+      thinnest = std::min(thinnest, p[j]);
+    }
+    for (std::size_t j = narrow + 1; j < n && std::abs(s[j] - s[narrow]) <= window; ++j) {
+      if (p[j] >= rise) {
+        right = true;
+        break;
+      }
+      thinnest = std::min(thinnest, p[j]);
+    }
+    return left && right && p[narrow] <= (1 + params.perimeter_tolerance) * thinnest;
+  };
   std::vector<ProfileMinimum> candidates;
   for (std::size_t i = 1; i + 1 < n; ++i) {
     if (!(g[i] < g[i - 1] && g[i] <= g[i + 1])) continue;
@@ -89,7 +121,7 @@ std::vector<ProfileMinimum> find_constrictions(const ArcProfile& profile, const 
     if (before == -1 && after == -1) continue;  // the widest contour around: a bulge, not a neck
     // Thinning away on one side (a taper, or a tube closing into its cap): the dip must be deep.
     if ((before == -1 || after == -1) && prominence < params.taper_prominence) continue;
-    candidates.push_back({static_cast<std::uint32_t>(i), g[i], prominence});
+    candidates.push_back({static_cast<std::uint32_t>(i), g[i], prominence, is_neck(i, window)});
   }
   // Non-maximum suppression, deepest first.
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.g < b.g; });

@@ -47,7 +47,8 @@ struct ConstrictionParams {
   /// `neck_window` contour radii either rises to (1 + girth_rise) times its perimeter, falls to
   /// 1/(1 + girth_rise) of it, or neither. Falling on both sides (a bulge) rejects the minimum;
   /// falling on one (a tentacle's taper, a tube closing into its cap) asks `taper_prominence`.
-  /// `perimeter_tolerance` is kept for the format (reebshape.skeleton/1 writes it), unused.
+  /// ProfileMinimum::neck is the stricter test: the girth rises by the factor on both sides of
+  /// the narrowest contour next to the minimum, no contour on the way `perimeter_tolerance` thinner.
   double neck_window = 3.0;
   double girth_rise = 0.025;
   double perimeter_tolerance = 0.1;
@@ -62,6 +63,7 @@ struct ProfileMinimum {
   std::uint32_t sample = 0;  ///< index into the profile
   double g = 0;              ///< smoothed g at it
   double prominence = 0;
+  bool neck = false;  ///< a narrowing: see ConstrictionParams (girth_rise, perimeter_tolerance)
 };
 
 /// The constrictions of one arc, in increasing f. O(n log n) in the number of samples.

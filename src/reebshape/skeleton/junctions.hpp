@@ -34,8 +34,21 @@ struct JunctionParams {
   bool splits = false;
   /// A limb carries at most this share of its saddle's branches' girth (perimeter).
   double max_share = 0.6;
+  /// The same for a branch that does not end at an extremum, at a core saddle (whose arc on the
+  /// other side ends at an extremum: the body's centre, for the features field): there the body's
+  /// halves meet, of about equal girth.
+  double core_share = 1.0 / 3;
   /// The junction contour's distance below the saddle's level, in contour radii (P/2π) along the arc.
   double offset = 0.25;
+  /// Where the contours there are still the saddle's flare (radius above `max_widening` times the
+  /// limb's own: the median over the arc's far half), the junction is the first past it; none when
+  /// no contour of the arc is that thin.
+  double max_widening = 2.5;
+  /// A limb is at least this many of its radii long from the junction to the arc's far end (0: not
+  /// tested). It removes the loops across a palm between two saddles, but on the development
+  /// four-legged animals the leg junctions the landmarks mark lie on such short arcs (recall 0.65
+  /// to 0.22 at 1), so it is off by default.
+  double min_length = 0;
 };
 
 struct ArcJunction {

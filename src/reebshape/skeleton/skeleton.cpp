@@ -187,6 +187,7 @@ EnhancedSkeleton compute_enhanced_skeleton(const Mesh& mesh, const Topology& top
         k.prominence = pm.prominence;
         k.perimeter = s[pm.sample].perimeter;
         k.fine = m == &fine;
+        k.neck = pm.neck;
         // The skeleton's point at this contour (the smoothed centroid).
         k.centroid = sk.arcs[a].polyline[pm.sample + 1];
         const bool near = std::any_of(sk.constrictions.begin() + first, sk.constrictions.begin() + coarse_end,

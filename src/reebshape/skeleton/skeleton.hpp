@@ -70,6 +70,7 @@ struct Constriction {
   double prominence = 0;  ///< see ConstrictionParams::min_prominence
   double perimeter = 0;
   bool fine = false;  ///< found at SkeletonParams::fine_curvature_radius only
+  bool neck = false;  ///< the girth rises on both sides (a narrowing, not a bend of even girth)
   Vec3 centroid{};
   std::vector<Vec3> contour;  ///< the constriction's polyline on the surface
   bool closed = false;
