@@ -62,22 +62,6 @@ struct ShapeResult {
   double seconds = 0;
 };
 
-void require_folder(const std::string& dir, const char* what) {
-  if (!fs::is_directory(dir)) throw InputError(fmt::format("{}: not a folder ({})", dir, what));
-}
-
-/// Numeric ids in numeric order, others after them by name.
-bool id_less(const std::string& a, const std::string& b) {
-  const auto numeric = [](const std::string& s) {
-    return !s.empty() && s.size() < 10 &&
-           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
-  const bool na = numeric(a), nb = numeric(b);
-  if (na != nb) return na;
-  if (na) return std::stol(a) < std::stol(b);
-  return a < b;
-}
-
 /// DIR/<id>.off, or another mesh format with that stem; empty when there is none.
 fs::path find_mesh(const fs::path& dir, const std::string& id) {
   for (const char* ext : {".off", ".obj", ".ply", ".stl", ".off.gz", ".obj.gz", ".ply.gz", ".stl.gz"}) {

@@ -66,22 +66,6 @@ struct Model {
   std::vector<fs::path> humans;
 };
 
-void require_folder(const std::string& dir, const char* what) {
-  if (!fs::is_directory(dir)) throw InputError(fmt::format("{}: not a folder ({})", dir, what));
-}
-
-/// Numeric ids in numeric order, others after them by name.
-bool id_less(const std::string& a, const std::string& b) {
-  const auto numeric = [](const std::string& s) {
-    return !s.empty() && s.size() < 10 &&
-           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
-  const bool na = numeric(a), nb = numeric(b);
-  if (na != nb) return na;
-  if (na) return std::stol(a) < std::stol(b);
-  return a < b;
-}
-
 /// classes.csv: "model_id,class" lines, an optional header (first line starting with "model_id").
 std::map<std::string, std::string> read_classes(const std::string& path) {
   std::map<std::string, std::string> out;

@@ -2,9 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include <fmt/format.h>
+
+#include "reebshape/common/error.hpp"
 
 namespace reebshape::cli {
 
@@ -46,6 +50,21 @@ double log_step(const Context& ctx, const char* step, const Stopwatch& clock) {
   const double s = clock.seconds();
   ctx.log->info("{}: {:.3f} s", step, s);
   return s;
+}
+
+void require_folder(const std::string& dir, const char* what) {
+  if (!std::filesystem::is_directory(dir)) throw InputError(fmt::format("{}: not a folder ({})", dir, what));
+}
+
+bool id_less(const std::string& a, const std::string& b) {
+  const auto numeric = [](const std::string& s) {
+    return !s.empty() && s.size() < 10 &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  const bool na = numeric(a), nb = numeric(b);
+  if (na != nb) return na;
+  if (na) return std::stol(a) < std::stol(b);
+  return a < b;
 }
 
 }  // namespace reebshape::cli

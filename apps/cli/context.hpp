@@ -53,4 +53,9 @@ class Progress {
 /// Logs "step: 0.123 s" at info level (-v) and returns the seconds.
 double log_step(const Context& ctx, const char* step, const Stopwatch& clock);
 
+/// The evaluation commands' folder arguments: InputError "DIR: not a folder (what)" otherwise.
+void require_folder(const std::string& dir, const char* what);
+/// Model ids in the order of the benchmarks' tables: numeric ids numerically, others after them by name.
+bool id_less(const std::string& a, const std::string& b);
+
 }  // namespace reebshape::cli
