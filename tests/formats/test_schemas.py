@@ -175,7 +175,8 @@ class Outputs(unittest.TestCase):
         # reads it: tests/io).
         old = load("necked-skeleton.json")
         old.pop("junctions")
-        for key in ("junctions", "junction_splits", "junction_share", "junction_offset"):
+        for key in ("junctions", "junction_splits", "junction_share", "junction_offset", "junction_core_share",
+                    "junction_widening", "junction_min_length"):
             old["parameters"].pop(key)
         for j in old["joints"]:
             for key in ("kind", "f", "arc", "contour", "closed", "junction"):
@@ -223,6 +224,46 @@ class Outputs(unittest.TestCase):
         self.assertEqual([], [e.message for e in self.schemas["segmentation-1"].iter_errors(seg)])
         bad = load("human-seg.json")
         bad["skeleton"].pop("taper_prominence")
+        self.assertFalse(self.schemas["segmentation-1"].is_valid(bad))
+
+    def test_junction_flare_keys(self):
+        """junction_core_share, junction_widening, junction_min_length and the constrictions' neck:
+        always written now, optional in the schemas for older documents (the three together)."""
+        new = {"junction_core_share", "junction_widening", "junction_min_length"}
+        for name in ("human-skeleton.json", "necked-skeleton.json", "components-skeleton.json"):
+            with self.subTest(name):
+                doc = load(name)
+                self.assertLessEqual(new, set(doc["parameters"]))
+                p = doc["parameters"]
+                self.assertEqual((p["junction_core_share"], p["junction_widening"], p["junction_min_length"]),
+                                 (1 / 3, 2.5, 0.0))  # JunctionParams' defaults
+                self.assertTrue(all(isinstance(k["neck"], bool) for k in doc["constrictions"]))
+        for name in ("human-seg.json", "components-seg.json"):
+            with self.subTest(name):
+                self.assertLessEqual(new, set(load(name)["skeleton"]))
+        v = self.schemas["skeleton-1"]
+        doc = load("necked-skeleton.json")
+        self.assertTrue(doc["constrictions"])
+        for mutate in (lambda d: d["parameters"].pop("junction_widening"),
+                       lambda d: d["parameters"].pop("junction_core_share"),
+                       lambda d: d["parameters"].update(junction_min_length="long"),
+                       lambda d: d["constrictions"][0].update(neck=0),
+                       lambda d: d["constrictions"][0].update(necked=True)):
+            bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(v.is_valid(bad))
+        old = copy.deepcopy(doc)
+        for key in new:
+            old["parameters"].pop(key)
+        for k in old["constrictions"]:
+            k.pop("neck")
+        self.assertEqual([], [e.message for e in v.iter_errors(old)])
+        seg = load("human-seg.json")
+        for key in new:
+            seg["skeleton"].pop(key)
+        self.assertEqual([], [e.message for e in self.schemas["segmentation-1"].iter_errors(seg)])
+        bad = load("human-seg.json")
+        bad["skeleton"].pop("junction_min_length")
         self.assertFalse(self.schemas["segmentation-1"].is_valid(bad))
 
     def test_segmentations(self):

@@ -297,6 +297,44 @@ TEST(JsonReaders, SkeletonJunctionsAndJointKinds) {
   EXPECT_EQ(d.parameters.junctions.max_share, r.params.skeleton.junctions.max_share);
   EXPECT_EQ(d.parameters.junctions.offset, r.params.skeleton.junctions.offset);
   EXPECT_EQ(d.parameters.junctions.splits, r.params.skeleton.junctions.splits);
+  EXPECT_EQ(d.parameters.junctions.core_share, 1.0);
+  EXPECT_EQ(d.parameters.junctions.max_widening, 1e9);
+  EXPECT_EQ(d.parameters.junctions.min_length, 0.0);
+}
+
+TEST(JsonReaders, SkeletonJunctionFlareParameters) {
+  // core_share, max_widening and min_length at values of their own come back from both documents.
+  Computed r{make_necked_capsule(0.5, 6, 2.4, 0.3, 0.4, 60, 20), {}, {}};
+  r.params.simplify.persistence = 0.02;
+  JunctionParams& j = r.params.skeleton.junctions;
+  j.core_share = 0.45, j.max_widening = 3.5, j.min_length = 0.75;
+  r.result = run_pipeline(r.mesh, r.params, Stage::skeleton);
+  const std::string text = json_text(skeleton_document(r.mesh, source("capsule.off"), r.params, r.result));
+  const SkeletonDocument d = parse_skeleton_document(text, "s.json");
+  EXPECT_EQ(json_text(to_json(d)), text);
+  EXPECT_EQ(d.parameters.junctions.core_share, 0.45);
+  EXPECT_EQ(d.parameters.junctions.max_widening, 3.5);
+  EXPECT_EQ(d.parameters.junctions.min_length, 0.75);
+
+  r.result = run_pipeline(r.mesh, r.params, Stage::segmentation);
+  const SegmentationDocument s = segmentation_document_from_json(
+      segmentation_document(r.mesh, source("capsule.off"), r.params, r.result), "h.json");
+  EXPECT_EQ(s.skeleton.junctions.core_share, 0.45);
+  EXPECT_EQ(s.skeleton.junctions.max_widening, 3.5);
+  EXPECT_EQ(s.skeleton.junctions.min_length, 0.75);
+
+  // Written with junctions but before these three keys: the library's defaults (no finite
+  // widening reproduces that run's missing flare test), the other junction keys as written.
+  json between = json::parse(text);
+  for (const char* key : {"junction_core_share", "junction_widening", "junction_min_length"})
+    between["parameters"].erase(key);
+  const SkeletonDocument b = skeleton_document_from_json(between, "between.json");
+  const JunctionParams defaults;
+  EXPECT_TRUE(b.parameters.junctions.enabled);
+  EXPECT_EQ(b.parameters.junctions.max_share, defaults.max_share);
+  EXPECT_EQ(b.parameters.junctions.core_share, defaults.core_share);
+  EXPECT_EQ(b.parameters.junctions.max_widening, defaults.max_widening);
+  EXPECT_EQ(b.parameters.junctions.min_length, defaults.min_length);
 }
 
 TEST(JsonReaders, SkeletonConstrictionParametersAndFineScale) {
@@ -312,6 +350,7 @@ TEST(JsonReaders, SkeletonConstrictionParametersAndFineScale) {
   r.result = run_pipeline(r.mesh, r.params, Stage::skeleton);
   ASSERT_GE(r.result.skeleton->constrictions.size(), 1u);
   r.result.skeleton->constrictions.back().fine = true;
+  r.result.skeleton->constrictions.back().neck = !r.result.skeleton->constrictions.back().neck;
   const std::string text = json_text(skeleton_document(r.mesh, source("capsule.off"), r.params, r.result));
   const SkeletonDocument d = parse_skeleton_document(text, "s.json");
   EXPECT_EQ(json_text(to_json(d)), text);
@@ -321,7 +360,10 @@ TEST(JsonReaders, SkeletonConstrictionParametersAndFineScale) {
   EXPECT_EQ(d.parameters.fine_curvature_radius, 0.5);
   const auto& sk = r.result.skeleton->constrictions;
   ASSERT_EQ(d.constrictions.size(), sk.size());
-  for (std::size_t c = 0; c < sk.size(); ++c) EXPECT_EQ(d.constrictions[c].fine, sk[c].fine) << c;
+  for (std::size_t c = 0; c < sk.size(); ++c) {
+    EXPECT_EQ(d.constrictions[c].fine, sk[c].fine) << c;
+    EXPECT_EQ(d.constrictions[c].neck, sk[c].neck) << c;
+  }
   EXPECT_TRUE(d.constrictions.back().fine);
 
   // The segmentation document's skeleton parameters likewise.
@@ -334,9 +376,9 @@ TEST(JsonReaders, SkeletonConstrictionParametersAndFineScale) {
 }
 
 /// `doc` as a skeleton/1 writer before min_rise, taper_prominence, the fine curvature scale and
-/// the constrictions' `fine` wrote it.
+/// the constrictions' `fine` and `neck` wrote it.
 json without_constriction_keys(json doc) {
-  for (json& k : doc["constrictions"]) k.erase("fine");
+  for (json& k : doc["constrictions"]) k.erase("fine"), k.erase("neck");
   for (const char* key : {"min_rise", "taper_prominence", "fine_curvature_radius"})
     doc["parameters"].erase(key);
   return doc;
@@ -347,7 +389,8 @@ json without_junction_keys(json doc) {
   for (json& joint : doc["joints"])
     for (const char* key : {"kind", "f", "arc", "contour", "closed", "junction"}) joint.erase(key);
   doc.erase("junctions");
-  for (const char* key : {"junctions", "junction_splits", "junction_share", "junction_offset"})
+  for (const char* key : {"junctions", "junction_splits", "junction_share", "junction_offset",
+                          "junction_core_share", "junction_widening", "junction_min_length"})
     doc["parameters"].erase(key);
   return doc;
 }
@@ -364,27 +407,37 @@ TEST(JsonReaders, SkeletonWrittenBeforeJunctionsReadsAsNow) {
   const json old = without_constriction_keys(without_junction_keys(doc));
   ASSERT_FALSE(old["joints"][0].contains("kind"));
   const SkeletonDocument d = skeleton_document_from_json(old, "old.json");
-  // This run had the library's defaults, which the missing constriction keys read as.
-  EXPECT_EQ(json_text(to_json(d)), json_text(doc));
+  // This run had the library's defaults, which the missing constriction and junction keys read
+  // as; a constriction without `neck` reads as none.
+  json expected = doc;
+  for (json& k : expected["constrictions"]) k["neck"] = false;
+  EXPECT_EQ(json_text(to_json(d)), json_text(expected));
   expect_same_joints(d, *r.result.skeleton);
   EXPECT_FALSE(d.parameters.junctions.enabled);
   const SkeletonParams defaults;
   EXPECT_EQ(d.parameters.constrictions.min_rise, defaults.constrictions.min_rise);
   EXPECT_EQ(d.parameters.constrictions.taper_prominence, defaults.constrictions.taper_prominence);
   EXPECT_EQ(d.parameters.fine_curvature_radius, defaults.fine_curvature_radius);
-  for (const SkeletonDocument::Constriction& k : d.constrictions) EXPECT_FALSE(k.fine);
+  for (const SkeletonDocument::Constriction& k : d.constrictions) EXPECT_FALSE(k.fine || k.neck);
+  EXPECT_EQ(d.parameters.junctions.core_share, defaults.junctions.core_share);
+  EXPECT_EQ(d.parameters.junctions.max_widening, defaults.junctions.max_widening);
+  EXPECT_EQ(d.parameters.junctions.min_length, defaults.junctions.min_length);
 
   // The segmentation document's skeleton parameters likewise.
   r.result = run_pipeline(r.mesh, r.params, Stage::segmentation);
   json seg = segmentation_document(r.mesh, source("capsule.off"), r.params, r.result);
-  for (const char* key : {"junctions", "junction_splits", "junction_share", "junction_offset", "min_rise",
-                          "taper_prominence", "fine_curvature_radius"})
+  for (const char* key :
+       {"junctions", "junction_splits", "junction_share", "junction_offset", "min_rise", "taper_prominence",
+        "fine_curvature_radius", "junction_core_share", "junction_widening", "junction_min_length"})
     seg["skeleton"].erase(key);
   const SegmentationDocument s = segmentation_document_from_json(seg, "old.json");
   EXPECT_FALSE(s.skeleton.junctions.enabled);
   EXPECT_EQ(s.skeleton.constrictions.min_rise, defaults.constrictions.min_rise);
   EXPECT_EQ(s.skeleton.constrictions.taper_prominence, defaults.constrictions.taper_prominence);
   EXPECT_EQ(s.skeleton.fine_curvature_radius, defaults.fine_curvature_radius);
+  EXPECT_EQ(s.skeleton.junctions.core_share, defaults.junctions.core_share);
+  EXPECT_EQ(s.skeleton.junctions.max_widening, defaults.junctions.max_widening);
+  EXPECT_EQ(s.skeleton.junctions.min_length, defaults.junctions.min_length);
 }
 
 TEST(JsonReaders, SegmentationHierarchy) {
@@ -569,6 +622,22 @@ TEST(JsonReadersErrors, SkeletonAndSegmentationReferences) {
   expect_input_error(
       [&] { skeleton_document_from_json(doc, "s.json"); },
       {"s.json: parameters.fine_curvature_radius: expected a number, got the string \"half\""});
+  doc = sk;  // the three junction flare keys come together
+  doc["parameters"].erase("junction_widening");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: parameters: missing key \"junction_widening\""});
+  doc = sk;
+  doc["parameters"].erase("junction_core_share");
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: parameters: missing key \"junction_core_share\""});
+  doc = sk;
+  doc["parameters"]["junction_min_length"] = "long";
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: parameters.junction_min_length: expected a number, got the string \"long\""});
+  doc = sk;
+  doc["constrictions"][0]["neck"] = 0;
+  expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },
+                     {"s.json: constrictions[0].neck: expected true or false, got the integer 0"});
   doc = sk;
   doc["constrictions"][0]["fine"] = 1;
   expect_input_error([&] { skeleton_document_from_json(doc, "s.json"); },

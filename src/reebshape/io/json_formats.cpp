@@ -119,7 +119,10 @@ json skeleton_params_json(const SkeletonParams& p) {
           {"junctions", p.junctions.enabled},
           {"junction_splits", p.junctions.splits},
           {"junction_share", p.junctions.max_share},
-          {"junction_offset", p.junctions.offset}};
+          {"junction_core_share", p.junctions.core_share},
+          {"junction_offset", p.junctions.offset},
+          {"junction_widening", p.junctions.max_widening},
+          {"junction_min_length", p.junctions.min_length}};
 }
 
 json segmentation_params_json(const SegmentationParams& p) {
@@ -209,6 +212,7 @@ json skeleton_body_json(const EnhancedSkeleton& sk) {
                              {"prominence", k.prominence},
                              {"perimeter", k.perimeter},
                              {"fine", k.fine},
+                             {"neck", k.neck},
                              {"centroid", vec3_json(k.centroid)},
                              {"closed", k.closed},
                              {"contour", polyline_json(k.contour)}});

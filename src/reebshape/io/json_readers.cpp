@@ -348,6 +348,15 @@ SkeletonParams read_skeleton_params(const At& at) {
     p.junctions.max_share = at.key("junction_share").real();
     p.junctions.offset = at.key("junction_offset").real();
   }
+  // Written before these three keys (always written together): the library's defaults. That run
+  // had no flare test (max_widening unbounded, which a JSON number cannot hold: the document
+  // would not round-trip) and no core-saddle rule, so there is no finite old behaviour to read
+  // them as; min_length's default, 0 (not tested), is what that run did.
+  if (at.has("junction_core_share") || at.has("junction_widening") || at.has("junction_min_length")) {
+    p.junctions.core_share = at.key("junction_core_share").real();
+    p.junctions.max_widening = at.key("junction_widening").real();
+    p.junctions.min_length = at.key("junction_min_length").real();
+  }
   return p;
 }
 
@@ -552,6 +561,7 @@ SkeletonDocument skeleton_document_from_json(const json& document, const std::st
     k.prominence = at.key("prominence").real();
     k.perimeter = at.key("perimeter").real();
     if (const auto fine = at.optional_key("fine")) k.fine = fine->boolean();  // absent before: false
+    if (const auto neck = at.optional_key("neck")) k.neck = neck->boolean();  // absent before: false
     k.centroid = at.key("centroid").vec3();
     k.closed = at.key("closed").boolean();
     k.contour = at.key("contour").polyline();
@@ -672,6 +682,7 @@ json to_json(const SkeletonDocument& d) {
                              {"prominence", k.prominence},
                              {"perimeter", k.perimeter},
                              {"fine", k.fine},
+                             {"neck", k.neck},
                              {"centroid", vec3_json(k.centroid)},
                              {"closed", k.closed},
                              {"contour", polyline_json(k.contour)}});

@@ -129,6 +129,7 @@ struct SkeletonDocument {
     std::uint32_t arc = 0;
     double f = 0, g = 0, prominence = 0, perimeter = 0;
     bool fine = false;  ///< found at fine_curvature_radius only (false when the key is absent)
+    bool neck = false;  ///< the girth rises on both sides (false when the key is absent)
     Vec3 centroid;
     bool closed = false;
     std::vector<Vec3> contour;
@@ -169,7 +170,8 @@ struct SkeletonDocument {
   /// Members the format does not hold keep their defaults; a document without the junction keys
   /// (written before junctions) has junctions.enabled = false, as its run looked for none; one
   /// without min_rise, taper_prominence and fine_curvature_radius (written before them; one of
-  /// them present, all three are required) has the library's defaults for them.
+  /// them present, all three are required) has the library's defaults for them, and so has one
+  /// without junction_core_share, junction_widening and junction_min_length (likewise together).
   SkeletonParams parameters;
   std::int64_t loops = 0;
   std::size_t components = 0;
