@@ -75,8 +75,29 @@ void add_skeleton_options(CLI::App& app, SkeletonOptions& o) {
                  "a limb carries at most this share of its saddle's branches' girth")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--junction-core-share", p.junctions.core_share,
+                 "at a core saddle (where the body's halves meet), a branch that ends at no tip carries "
+                 "at most this share of the girth")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--junction-offset", p.junctions.offset,
                  "a junction's distance from its saddle, in contour radii (P/2pi) along the arc")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--junction-widening", p.junctions.max_widening,
+                 "contours wider than this many times the limb's radius are the saddle's flare: the "
+                 "junction is the first past it")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& input) {
+            double v = 0;
+            if (!CLI::detail::lexical_cast(input, v) || !(v >= 1)) return "Value " + input + " below 1";
+            return std::string{};
+          },
+          "FLOAT >= 1"));
+  app.add_option("--junction-min-length", p.junctions.min_length,
+                 "a limb is at least this many of its radii long from its junction to its arc's end "
+                 "(0: not tested)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
 }

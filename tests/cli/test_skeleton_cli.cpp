@@ -147,6 +147,50 @@ TEST(CliSkeleton, ConstrictionOptionsAreWritten) {
   EXPECT_NE(help.out.find("--refine"), std::string::npos) << help.out;
 }
 
+TEST(CliSkeleton, JunctionFlareOptionsAreWritten) {
+  // The defaults (JunctionParams'), then --junction-core-share, --junction-widening and
+  // --junction-min-length at values of their own, in skeleton/1 and in segmentation/1's skeleton;
+  // each constriction says whether it is a neck.
+  const auto dir = scratch_dir("skeleton-junction-options");
+  const std::string mesh = (dir / "necked.ply").string();
+  ASSERT_EQ(run_cli("generate necked-capsule --resolution 12 -o " + quote(mesh)).exit_code, 0);
+  const fs::path out = dir / "s.json";
+  auto r = run_cli("-q skeleton " + quote(mesh) + " -o " + quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  json j = json::parse(read_text(out));
+  EXPECT_EQ(j["parameters"]["junction_core_share"], 1.0 / 3);
+  EXPECT_EQ(j["parameters"]["junction_widening"], 2.5);
+  EXPECT_EQ(j["parameters"]["junction_min_length"], 0.0);
+  ASSERT_FALSE(j["constrictions"].empty());
+  bool necks = false;
+  for (const json& k : j["constrictions"]) {
+    ASSERT_TRUE(k["neck"].is_boolean());
+    necks = necks || k["neck"].get<bool>();
+  }
+  EXPECT_TRUE(necks);  // the capsule's necks narrow
+
+  const std::string options = " --junction-core-share 0.5 --junction-widening 1 --junction-min-length 2.25";
+  r = run_cli("-q skeleton " + quote(mesh) + " -o " + quote(out.string()) + options);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = json::parse(read_text(out));
+  EXPECT_EQ(j["parameters"]["junction_core_share"], 0.5);
+  EXPECT_EQ(j["parameters"]["junction_widening"], 1.0);
+  EXPECT_EQ(j["parameters"]["junction_min_length"], 2.25);
+
+  const fs::path hierarchy = dir / "h.json";
+  r = run_cli("-q segment " + quote(mesh) + " -o " + quote((dir / "s.seg").string()) + " --hierarchy " +
+              quote(hierarchy.string()) + options);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = json::parse(read_text(hierarchy));
+  EXPECT_EQ(j["skeleton"]["junction_core_share"], 0.5);
+  EXPECT_EQ(j["skeleton"]["junction_widening"], 1.0);
+  EXPECT_EQ(j["skeleton"]["junction_min_length"], 2.25);
+
+  const auto help = run_cli("skeleton --help");
+  for (const char* option : {"--junction-core-share", "--junction-widening", "--junction-min-length"})
+    EXPECT_NE(help.out.find(option), std::string::npos) << option;
+}
+
 TEST(CliSkeleton, Refusals) {
   const auto dir = scratch_dir("skeleton-refusals");
   const fs::path out = dir / "s.json";
@@ -183,6 +227,16 @@ TEST(CliSkeleton, Refusals) {
                  "negative fine radius");
   expect_refused("skeleton " + quote(torus) + " --refine maybe -o " + quote(out.string()),
                  "refine not a boolean");
+  expect_refused("skeleton " + quote(torus) + " --junction-core-share 1.01 -o " + quote(out.string()),
+                 "core share above 1");
+  expect_refused("skeleton " + quote(torus) + " --junction-core-share -0.1 -o " + quote(out.string()),
+                 "negative core share");
+  expect_refused("skeleton " + quote(torus) + " --junction-widening 0.99 -o " + quote(out.string()),
+                 "widening below 1");
+  expect_refused("skeleton " + quote(torus) + " --junction-widening nan -o " + quote(out.string()),
+                 "widening not a number");
+  expect_refused("skeleton " + quote(torus) + " --junction-min-length -1 -o " + quote(out.string()),
+                 "negative min length");
 }
 
 }  // namespace
