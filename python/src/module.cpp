@@ -425,9 +425,24 @@ const std::vector<OptionDef>& option_table() {
         "a limb carries at most this share of its saddle's branches' girth",
         [](auto& p) -> auto& { return p.skeleton.junctions.max_share; }));
     t.push_back(member(
+        "junction_core_share", Group::skeleton,
+        "at a core saddle (where the body's halves meet), a branch that ends at no tip carries at most "
+        "this share of the girth",
+        [](auto& p) -> auto& { return p.skeleton.junctions.core_share; }));
+    t.push_back(member(
         "junction_offset", Group::skeleton,
         "a junction's distance from its saddle, in contour radii (P/2pi) along the arc",
         [](auto& p) -> auto& { return p.skeleton.junctions.offset; }));
+    t.push_back(member(
+        "junction_widening", Group::skeleton,
+        "contours wider than this many times the limb's radius are the saddle's flare: the junction is "
+        "the first past it",
+        [](auto& p) -> auto& { return p.skeleton.junctions.max_widening; }));
+    t.push_back(member(
+        "junction_min_length", Group::skeleton,
+        "a limb is at least this many of its radii long from its junction to its arc's end (0: not "
+        "tested)",
+        [](auto& p) -> auto& { return p.skeleton.junctions.min_length; }));
     // Segmentation (SegmentationParams): the options of `reebshape segment`.
     t.push_back(member(
         "merge_area", Group::segment,
@@ -904,6 +919,8 @@ CLI's message ("FILE:LINE: what" or "FILE: byte N: what") on malformed input.)do
       .def_readonly("perimeter", &Constriction::perimeter, "the contour's length")
       .def_readonly("fine", &Constriction::fine,
                     "found at fine_curvature_radius only (none of the main scale is close)")
+      .def_readonly("neck", &Constriction::neck,
+                    "the girth rises on both sides (a narrowing, not a bend of even girth)")
       .def_property_readonly(
           "centroid", [](const Constriction& k) { return vec3_tuple(k.centroid); },
           "the contour's centre (x, y, z)")

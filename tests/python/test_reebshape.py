@@ -390,6 +390,7 @@ def test_skeleton_records(human_skeleton, human_cli):
         assert (k.arc, k.f, k.g, k.prominence, k.perimeter, k.closed) == (d["arc"], d["f"], d["g"], d["prominence"],
                                                                           d["perimeter"], d["closed"])
         assert k.fine is d["fine"]
+        assert k.neck is d["neck"]
         assert list(k.centroid) == d["centroid"]
         assert np.array_equal(k.contour, d["contour"]) and not k.contour.flags.owndata
     for k, d in zip(s.junctions, doc["junctions"]):
@@ -437,16 +438,29 @@ def test_skeleton_options(human):
     wide = json.loads(rs.skeleton(human, junction_share=0.9, junction_offset=1.0, junction_splits=True).to_json())
     assert (wide["parameters"]["junction_share"], wide["parameters"]["junction_offset"]) == (0.9, 1.0)
     assert wide["parameters"]["junction_splits"] is True
+    flare = json.loads(rs.skeleton(human, junction_core_share=0.5, junction_widening=3.0,
+                                   junction_min_length=1.5).to_json())["parameters"]
+    assert (flare["junction_core_share"], flare["junction_widening"], flare["junction_min_length"]) == (0.5, 3.0, 1.5)
     with pytest.raises(TypeError, match="junctions: expected a bool"):
         rs.skeleton(human, junctions=1)
+    with pytest.raises(TypeError, match="junction_widening: expected a number"):
+        rs.skeleton(human, junction_widening="wide")
 
 
 def test_junction_defaults_are_the_clis(human_cli):
     sig = inspect.signature(rs.skeleton).parameters
     written = human_cli["skeleton"]["parameters"]
-    for key in ("junctions", "junction_splits", "junction_share", "junction_offset"):
+    for key in ("junctions", "junction_splits", "junction_share", "junction_offset", "junction_core_share",
+                "junction_widening", "junction_min_length"):
         assert sig[key].default == written[key], key
     assert sig["junctions"].default is True and "junction_share : default" in rs.skeleton.__doc__
+    assert (sig["junction_core_share"].default, sig["junction_widening"].default,
+            sig["junction_min_length"].default) == (1 / 3, 2.5, 0.0)
+    assert "junction_widening : default" in rs.skeleton.__doc__
+    # The segmentation's skeleton options are the same keywords with the same defaults.
+    seg = inspect.signature(rs.segment).parameters
+    for key in ("junction_core_share", "junction_widening", "junction_min_length"):
+        assert seg[key].default == human_cli["hierarchy"]["skeleton"][key], key
 
 
 def test_constriction_defaults_are_the_clis(human_cli):
