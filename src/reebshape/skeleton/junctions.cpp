@@ -1,9 +1,9 @@
 #include "reebshape/skeleton/junctions.hpp"
 
 #include <algorithm>
-#include <vector>
 #include <numbers>
 #include <optional>
+#include <vector>
 
 namespace reebshape {
 namespace {
@@ -13,7 +13,8 @@ namespace {
 /// `max_widening` times the limb's own radius), the first past it. The distance of a sample from
 /// the saddle's level is its level gap times the arc's length per unit of f next to the saddle (the
 /// centroids' spacing over the levels'), so the choice does not depend on how densely the arc is
-/// sampled. Only the arc's half next to the saddle is searched.
+/// sampled. The start is searched in the arc's half next to the saddle, the flare's end up to the
+/// last tenth before the arc's far end.
 std::optional<std::uint32_t> junction_sample(const std::vector<ContourSample>& s, double saddle_f,
                                              bool saddle_at_upper, const JunctionParams& params) {
   const std::size_t n = s.size();
@@ -69,6 +70,18 @@ std::vector<ArcJunction> find_junctions(const ReebGraph& graph,
     if (graph.nodes[arc.upper].type == ReebNodeType::join) branches[arc.upper].push_back(a);
     if (params.splits && graph.nodes[arc.lower].type == ReebNodeType::split) branches[arc.lower].push_back(a);
   }
+  // A core saddle: its arc on the other side (the trunk) ends at an extremum of f (the body's
+  // centre for the features field). There the body's halves meet, two branches of about equal
+  // girth that are no limbs; a branch there that does not end at a tip must be clearly the
+  // thinner to be a limb.
+  const auto extremum = [&](std::uint32_t n) {
+    return graph.nodes[n].type == ReebNodeType::maximum || graph.nodes[n].type == ReebNodeType::minimum;
+  };
+  std::vector<std::uint8_t> core_saddle(graph.nodes.size(), 0);
+  for (const ReebArc& arc : graph.arcs) {
+    if (graph.nodes[arc.lower].type == ReebNodeType::join && extremum(arc.upper)) core_saddle[arc.lower] = 1;
+    if (graph.nodes[arc.upper].type == ReebNodeType::split && extremum(arc.lower)) core_saddle[arc.upper] = 1;
+  }
   for (std::uint32_t node = 0; node < graph.nodes.size(); ++node) {
     const std::vector<std::uint32_t>& arcs = branches[node];
     if (arcs.size() < 2) continue;
@@ -82,21 +95,11 @@ std::vector<ArcJunction> find_junctions(const ReebGraph& graph,
       if (!s.empty()) total += at[b] ? s[*at[b]].perimeter : (upper ? s.back() : s.front()).perimeter;
     }
     if (!(total > 0)) continue;
-    // The saddle next to the core (its single arc on the other side ends at an extremum of f: the
-    // body's centre for the features field) is where the body's halves meet, two branches of
-    // about equal girth that are no limbs; a branch there that does not end at a tip must be
-    // clearly the thinner to be a limb.
-    bool core = false;
-    for (const ReebArc& arc : graph.arcs) {
-      const bool trunk = graph.nodes[node].type == ReebNodeType::join ? arc.lower == node : arc.upper == node;
-      const ReebNodeType end = graph.nodes[arc.lower == node ? arc.upper : arc.lower].type;
-      core = core || (trunk && (end == ReebNodeType::maximum || end == ReebNodeType::minimum));
-    }
+    const bool core = core_saddle[node];
     for (std::size_t b = 0; b < arcs.size(); ++b) {
       if (!at[b]) continue;
       const ReebArc& arc = graph.arcs[arcs[b]];
-      const ReebNodeType far = graph.nodes[arc.upper == node ? arc.lower : arc.upper].type;
-      const bool leaf = far == ReebNodeType::minimum || far == ReebNodeType::maximum;
+      const bool leaf = extremum(arc.upper == node ? arc.lower : arc.upper);
       const double max_share = core && !leaf ? params.core_share : params.max_share;
       const double share = samples[arcs[b]][*at[b]].perimeter / total;
       if (share <= max_share) out.push_back({arcs[b], *at[b], node, share});
