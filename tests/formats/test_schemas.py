@@ -48,6 +48,13 @@ def validator(name):
 
 
 class Outputs(unittest.TestCase):
+    def assert_each_invalid(self, schema, doc, mutations):
+        """Each mutation of a copy of doc makes it invalid: the schema is not vacuous there."""
+        for mutate in mutations:
+            bad = copy.deepcopy(doc)
+            mutate(bad)
+            self.assertFalse(schema.is_valid(bad))
+
     @classmethod
     def setUpClass(cls):
         WORK.mkdir(parents=True, exist_ok=True)
@@ -160,17 +167,14 @@ class Outputs(unittest.TestCase):
         v = self.schemas["skeleton-1"]
         doc = load("human-skeleton.json")
         articulation = next(i for i, j in enumerate(doc["joints"]) if j["kind"] == "junction")
-        for mutate in (lambda d: d["joints"][0].update(kind="knuckle"),
-                       lambda d: d["joints"][0].pop("f"),
-                       lambda d: d["joints"][0].pop("node"),
-                       lambda d: d["joints"][articulation].pop("contour"),
-                       lambda d: d["joints"][articulation].pop("junction"),
-                       lambda d: d["junctions"][0].pop("share"),
-                       lambda d: d["junctions"][0].update(widening=1.5),
-                       lambda d: d["parameters"].pop("junction_share")):
-            bad = copy.deepcopy(doc)
-            mutate(bad)
-            self.assertFalse(v.is_valid(bad))
+        self.assert_each_invalid(v, doc, (lambda d: d["joints"][0].update(kind="knuckle"),
+                                          lambda d: d["joints"][0].pop("f"),
+                                          lambda d: d["joints"][0].pop("node"),
+                                          lambda d: d["joints"][articulation].pop("contour"),
+                                          lambda d: d["joints"][articulation].pop("junction"),
+                                          lambda d: d["junctions"][0].pop("share"),
+                                          lambda d: d["junctions"][0].update(widening=1.5),
+                                          lambda d: d["parameters"].pop("junction_share")))
         # A skeleton/1 written before junctions and joint kinds stays valid (and the C++ reader
         # reads it: tests/io).
         old = load("necked-skeleton.json")
@@ -202,14 +206,11 @@ class Outputs(unittest.TestCase):
         v = self.schemas["skeleton-1"]
         doc = load("necked-skeleton.json")
         self.assertTrue(doc["constrictions"])
-        for mutate in (lambda d: d["parameters"].pop("min_rise"),
-                       lambda d: d["parameters"].pop("fine_curvature_radius"),
-                       lambda d: d["parameters"].update(taper_prominence="high"),
-                       lambda d: d["constrictions"][0].update(fine=1),
-                       lambda d: d["field"]["parameters"].update(refine="yes")):
-            bad = copy.deepcopy(doc)
-            mutate(bad)
-            self.assertFalse(v.is_valid(bad))
+        self.assert_each_invalid(v, doc, (lambda d: d["parameters"].pop("min_rise"),
+                                          lambda d: d["parameters"].pop("fine_curvature_radius"),
+                                          lambda d: d["parameters"].update(taper_prominence="high"),
+                                          lambda d: d["constrictions"][0].update(fine=1),
+                                          lambda d: d["field"]["parameters"].update(refine="yes")))
         old = copy.deepcopy(doc)
         for key in new:
             old["parameters"].pop(key)
@@ -244,14 +245,11 @@ class Outputs(unittest.TestCase):
         v = self.schemas["skeleton-1"]
         doc = load("necked-skeleton.json")
         self.assertTrue(doc["constrictions"])
-        for mutate in (lambda d: d["parameters"].pop("junction_widening"),
-                       lambda d: d["parameters"].pop("junction_core_share"),
-                       lambda d: d["parameters"].update(junction_min_length="long"),
-                       lambda d: d["constrictions"][0].update(neck=0),
-                       lambda d: d["constrictions"][0].update(necked=True)):
-            bad = copy.deepcopy(doc)
-            mutate(bad)
-            self.assertFalse(v.is_valid(bad))
+        self.assert_each_invalid(v, doc, (lambda d: d["parameters"].pop("junction_widening"),
+                                          lambda d: d["parameters"].pop("junction_core_share"),
+                                          lambda d: d["parameters"].update(junction_min_length="long"),
+                                          lambda d: d["constrictions"][0].update(neck=0),
+                                          lambda d: d["constrictions"][0].update(necked=True)))
         old = copy.deepcopy(doc)
         for key in new:
             old["parameters"].pop(key)
@@ -281,13 +279,10 @@ class Outputs(unittest.TestCase):
         self.assertIsNone(doc["classes"][2]["nn"])  # the singleton class: no query scored
         self.assertEqual(load("eval-retrieval-subset.json")["queries"], 2)
         v = self.schemas["eval-retrieval-1"]
-        for mutate in (lambda d: d["overall"].update(nn=1.5),
-                       lambda d: d["per_query"][0].pop("dcg"),
-                       lambda d: d.update(format="reebshape.eval-retrieval/2"),
-                       lambda d: d["classes"][0].update(colour=1)):
-            bad = copy.deepcopy(doc)
-            mutate(bad)
-            self.assertFalse(v.is_valid(bad))
+        self.assert_each_invalid(v, doc, (lambda d: d["overall"].update(nn=1.5),
+                                          lambda d: d["per_query"][0].pop("dcg"),
+                                          lambda d: d.update(format="reebshape.eval-retrieval/2"),
+                                          lambda d: d["classes"][0].update(colour=1)))
 
     def test_eval_landmarks(self):
         doc = self.check("eval-landmarks-1", "eval-landmarks.json")
@@ -298,15 +293,12 @@ class Outputs(unittest.TestCase):
         self.assertIsNone(doc["classes"][1]["tip_recall"])  # Cup: no landmark kinds
         self.assertEqual(doc["shapes"][0]["tips"][1]["description"], "b, with a comma")
         v = self.schemas["eval-landmarks-1"]
-        for mutate in (lambda d: d["overall"]["micro"].update(tip_recall=1.5),
-                       lambda d: d["shapes"][0]["joints"][0].pop("found"),
-                       lambda d: d["shapes"][0]["joints"][0].update(nearest_kind="node"),
-                       lambda d: d.update(format="reebshape.eval-landmarks/2"),
-                       lambda d: d["classes"][0].pop("class"),
-                       lambda d: d["classes"][0].update(colour=1)):
-            bad = copy.deepcopy(doc)
-            mutate(bad)
-            self.assertFalse(v.is_valid(bad))
+        self.assert_each_invalid(v, doc, (lambda d: d["overall"]["micro"].update(tip_recall=1.5),
+                                          lambda d: d["shapes"][0]["joints"][0].pop("found"),
+                                          lambda d: d["shapes"][0]["joints"][0].update(nearest_kind="node"),
+                                          lambda d: d.update(format="reebshape.eval-landmarks/2"),
+                                          lambda d: d["classes"][0].pop("class"),
+                                          lambda d: d["classes"][0].update(colour=1)))
 
     def test_index_query(self):
         for name in ("index-query-id.json", "index-query-mesh.json"):
@@ -318,27 +310,21 @@ class Outputs(unittest.TestCase):
         self.assertTrue(all(r["pairs"] for r in by_id["results"]))
         self.assertEqual(len(load("index-query-mesh.json")["results"]), 4)
         v = self.schemas["index-query-1"]
-        for mutate in (lambda d: d["results"][0].update(distance=-1),
-                       lambda d: d["results"][0]["pairs"][0].pop("target_chart"),
-                       lambda d: d.update(method="mcs"),
-                       lambda d: d["query"].update(extra=1)):
-            bad = copy.deepcopy(by_id)
-            mutate(bad)
-            self.assertFalse(v.is_valid(bad))
+        self.assert_each_invalid(v, by_id, (lambda d: d["results"][0].update(distance=-1),
+                                            lambda d: d["results"][0]["pairs"][0].pop("target_chart"),
+                                            lambda d: d.update(method="mcs"),
+                                            lambda d: d["query"].update(extra=1)))
 
     def test_schemas_reject_what_the_format_forbids(self):
         """The schemas are not vacuous: a wrong node type, a missing key, an extra key fail."""
         v = self.schemas["reebgraph-1"]
         doc = load("human-reeb.json")
-        for mutate in (lambda d: d["nodes"][0].update(type="peak"),
-                       lambda d: d["arcs"][0].pop("from"),
-                       lambda d: d["arcs"][0].update(colour=1),
-                       lambda d: d.update(format="reebshape.reebgraph/2"),
-                       lambda d: d["nodes"][0].update(position=[0, 0]),
-                       lambda d: d["field"].update(range=[0])):
-            bad = copy.deepcopy(doc)
-            mutate(bad)
-            self.assertFalse(v.is_valid(bad))
+        self.assert_each_invalid(v, doc, (lambda d: d["nodes"][0].update(type="peak"),
+                                          lambda d: d["arcs"][0].pop("from"),
+                                          lambda d: d["arcs"][0].update(colour=1),
+                                          lambda d: d.update(format="reebshape.reebgraph/2"),
+                                          lambda d: d["nodes"][0].update(position=[0, 0]),
+                                          lambda d: d["field"].update(range=[0])))
         bad = load("human-seg.json")
         bad["segments"][0]["parent"] = -2
         self.assertFalse(self.schemas["segmentation-1"].is_valid(bad))
